@@ -1,0 +1,136 @@
+"""Drive signals: the actuator force f(t) sampled on a uniform time grid.
+
+A drive is an array of force samples on the grid ``t``; between samples it
+is taken to vary linearly (first-order hold), the convention of
+``control.forced_response`` that the draft used, and the one the exact
+simulation and ledger integrate exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["time_grid", "time_step", "sine", "pulse_train", "tone_burst",
+           "DRIVES", "make_drive"]
+
+#: Names of the periodic drives known to :func:`make_drive`.
+DRIVES = ("sine", "pulse")
+
+
+def _check_positive(name, value, unit):
+    if not (isinstance(value, (int, float, np.floating, np.integer))
+            and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number > 0 {unit}, got {value!r}")
+
+
+def time_grid(duration: float, dt: float = 1.0e-4) -> np.ndarray:
+    """Uniform time grid ``np.arange(0, duration, dt)``, as Listing 1. [s]
+
+    Parameters
+    ----------
+    duration : float
+        End time, excluded. [s]
+    dt : float
+        Time step; the draft's 1e-4 s by default. [s]
+    """
+    _check_positive("duration", duration, "s")
+    _check_positive("dt", dt, "s")
+    t = np.arange(0.0, duration, dt)
+    if t.size < 2:
+        raise ValueError(f"duration {duration!r} s holds fewer than 2 steps of dt={dt!r} s")
+    return t
+
+
+def time_step(t: np.ndarray) -> float:
+    """The step of a uniform grid; raises ``ValueError`` if not uniform. [s]"""
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError("the time grid must be 1-D with at least 2 samples")
+    steps = np.diff(t)
+    dt = steps[0]
+    if dt <= 0 or not np.allclose(steps, dt, rtol=1e-9, atol=0):
+        raise ValueError("the time grid must be uniformly spaced and increasing")
+    return float(dt)
+
+
+def sine(t: np.ndarray, frequency: float, amplitude: float = 1.0) -> np.ndarray:
+    """Sine force ``F sin(2 pi f t)``. [N]
+
+    Parameters
+    ----------
+    t : ndarray
+        Time grid. [s]
+    frequency : float
+        Drive frequency. [Hz]
+    amplitude : float
+        Force amplitude F; the draft's ``Ain`` = 1 N by default. [N]
+    """
+    _check_positive("frequency", frequency, "Hz")
+    return amplitude * np.sin(2 * np.pi * frequency * np.asarray(t, dtype=float))
+
+
+def pulse_train(t: np.ndarray, frequency: float, amplitude: float = 1.0) -> np.ndarray:
+    """The draft's rectangular pulse train, exactly as Listing 1 builds it. [N]
+
+    Samples ``i`` with ``i % p`` equal to 0, ``p - 1`` or ``p - 2`` are set to
+    ``amplitude`` and the rest to 0, where ``p = int(1 / (frequency dt))``.
+    The pulses are three samples wide (the first, at ``i = 0``, one sample)
+    and repeat every ``p`` samples: at the draft's 150 Hz and 1e-4 s,
+    ``p = 66`` and the pulses repeat at 151.5 Hz, not 150 Hz (erratum 13).
+
+    Parameters
+    ----------
+    t : ndarray
+        Uniform time grid. [s]
+    frequency : float
+        Nominal pulse frequency. [Hz]
+    amplitude : float
+        Pulse height; 1 N by default. [N]
+    """
+    _check_positive("frequency", frequency, "Hz")
+    dt = time_step(t)
+    period = int(1.0 / frequency / dt)
+    if period < 3:
+        raise ValueError(
+            f"pulse period int(1/(f dt)) = {period} samples is shorter than the "
+            f"3-sample pulse (frequency={frequency!r} Hz, dt={dt!r} s)")
+    phase = np.arange(len(t)) % period
+    high = (phase == 0) | (phase == period - 1) | (phase == period - 2)
+    return np.where(high, float(amplitude), 0.0)
+
+
+def tone_burst(t: np.ndarray, frequency: float, n_cycles: float,
+               amplitude: float = 1.0, start: float = 0.0) -> np.ndarray:
+    """A sine of ``n_cycles`` cycles starting at ``start``, zero elsewhere. [N]
+
+    Parameters
+    ----------
+    t : ndarray
+        Time grid. [s]
+    frequency : float
+        Tone frequency. [Hz]
+    n_cycles : float
+        Number of cycles, > 0. [-]
+    amplitude : float
+        Force amplitude. [N]
+    start : float
+        Start time of the burst. [s]
+    """
+    _check_positive("frequency", frequency, "Hz")
+    _check_positive("n_cycles", n_cycles, "cycles")
+    t = np.asarray(t, dtype=float)
+    tau = t - start
+    on = (tau >= 0) & (tau <= n_cycles / frequency)
+    return np.where(on, amplitude * np.sin(2 * np.pi * frequency * tau), 0.0)
+
+
+def make_drive(kind: str, t: np.ndarray, frequency: float,
+               amplitude: float = 1.0) -> np.ndarray:
+    """A periodic drive by name: ``"sine"`` or ``"pulse"`` (see :data:`DRIVES`). [N]"""
+    if kind == "sine":
+        return sine(t, frequency, amplitude)
+    if kind == "pulse":
+        return pulse_train(t, frequency, amplitude)
+    raise ValueError(f"drive must be one of {', '.join(DRIVES)}, got {kind!r}")

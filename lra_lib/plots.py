@@ -1,0 +1,119 @@
+"""Plots of sweep tables and steady-state responses.
+
+Every function takes results, draws on ``ax`` (a new figure's axes when
+``None``) and returns the axes. Colour maps are colour-blind safe
+(``cividis`` for magnitudes, ``PuOr`` for signed quantities).
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import LogNorm, TwoSlopeNorm
+
+from .sweep import COLUMNS, SweepTable
+
+__all__ = ["HEATMAP_QUANTITIES", "plot_heatmap"]
+
+#: Quantities of the draft's Figures 2-6 (and eo), with a label and scale.
+#: name -> (colour-bar label, logarithmic colour scale)
+HEATMAP_QUANTITIES = {
+    "leak_percent": ("draft's energy leak (E_so - E_B1 - E_B3)/E_so [%]", False),
+    "relative_residual": ("|ledger residual| / E_so [-]", True),
+    "source_energy_j": ("actuator energy output E_so [J]", True),
+    "skin_damper_energy_j": ("energy dissipated in the skin E_B3 [J]", True),
+    "skin_input_energy_j": ("energy into the skin E_sk [J]", True),
+    "lra_damper_energy_j": ("energy dissipated in the LRA damper E_B1 [J]", True),
+    "ee": ("energy efficiency ee = E_sk / E_so [-]", True),
+    "eo_displacement_m_per_n": ("eo: skin displacement per force [m/N]", True),
+    "eo_velocity_m_s_per_n": ("eo: skin velocity per force [m/(s N)]", True),
+    "gain": ("gain: skin / LRA-mass displacement [-]", False),
+    "x1_amplitude_m": ("LRA-mass displacement amplitude [m]", True),
+    "x3_amplitude_m": ("skin displacement amplitude [m]", True),
+    "x21_amplitude_m": ("LRA stroke amplitude |x2 - x1| [m]", True),
+}
+
+
+def _edges(centres):
+    """Cell edges for geometrically spaced centres."""
+    c = np.log(np.asarray(centres, dtype=float))
+    if c.size == 1:
+        return np.exp(c[0] + np.array([-0.01, 0.01]))
+    mid = (c[1:] + c[:-1]) / 2
+    return np.exp(np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]]))
+
+
+def plot_heatmap(table: SweepTable, quantity: str, ax=None, log: bool | None = None,
+                 annotate: bool | None = None, cmap: str | None = None):
+    """Heatmap of one column of a sweep over (frequency ratio, zeta).
+
+    Parameters
+    ----------
+    table : SweepTable
+        From :func:`lra_lib.sweep.sweep` or :meth:`SweepTable.from_csv`.
+    quantity : str
+        A column name; :data:`HEATMAP_QUANTITIES` lists the usual ones.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on.
+    log : bool, optional
+        Logarithmic colour scale; by default as :data:`HEATMAP_QUANTITIES`.
+    annotate : bool, optional
+        Print each cell's value; by default for grids of at most 12 x 12.
+    cmap : str, optional
+        Colour map; ``cividis``, or ``PuOr`` for a quantity of both signs.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Raises
+    ------
+    ValueError
+        If ``quantity`` is not a column of the table.
+    """
+    if quantity not in table.columns:
+        raise ValueError(f"unknown quantity {quantity!r}; known: {', '.join(table.columns)}")
+    label, default_log = HEATMAP_QUANTITIES.get(
+        quantity, (f"{COLUMNS.get(quantity, (quantity, '-'))[0]} "
+                   f"[{COLUMNS.get(quantity, (quantity, '-'))[1]}]", False))
+    values = table.grid(quantity)
+    log = default_log if log is None else log
+    if log and not np.all(values > 0):
+        log = False
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
+    signed = np.nanmin(values) < 0 < np.nanmax(values)
+    if log:
+        norm = LogNorm(vmin=np.nanmin(values), vmax=np.nanmax(values))
+    elif signed:
+        bound = np.nanmax(np.abs(values))
+        norm = TwoSlopeNorm(0.0, -bound, bound)
+    else:
+        norm = None
+    cmap = cmap or ("PuOr" if signed and not log else "cividis")
+    mesh = ax.pcolormesh(_edges(table.ratios), _edges(table.zetas), values.T,
+                         norm=norm, cmap=cmap, shading="flat")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    xt = table.ratios if table.n_ratio <= 12 else np.linspace(table.ratios[0], table.ratios[-1], 5)
+    ax.set_xticks(xt, [f"{v:.3f}" for v in xt], minor=False)
+    ax.set_xticks([], minor=True)
+    experiment = table.meta.get("experiment", "drive")
+    ax.set_xlabel("drive frequency / f_n [-]" if experiment == "drive"
+                  else "LRA natural frequency / drive frequency [-]")
+    ax.set_ylabel("LRA damping ratio ζ [-]")
+    cbar = ax.figure.colorbar(mesh, ax=ax)
+    cbar.set_label(label)
+    annotate = (table.n_ratio <= 12 and table.n_zeta <= 12) if annotate is None else annotate
+    if annotate:
+        rgba = mesh.to_rgba(values)
+        for i, r in enumerate(table.ratios):
+            for j, z in enumerate(table.zetas):
+                lum = 0.299 * rgba[i, j, 0] + 0.587 * rgba[i, j, 1] + 0.114 * rgba[i, j, 2]
+                ax.text(r, z, f"{values[i, j]:.3g}", ha="center", va="center",
+                        fontsize=6, color="black" if lum > 0.5 else "white")
+    meta = table.meta
+    if meta:
+        ax.set_title(f"{meta.get('drive', '')} drive, {meta.get('method', '')} method",
+                     fontsize=10)
+    return ax

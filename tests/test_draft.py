@@ -1,0 +1,35 @@
+"""The draft's own method, kept as the baseline, and its slips."""
+import control
+import numpy as np
+import pytest
+
+from lra_lib import LRAParameters, drives
+from lra_lib.draft import draft_energy_flows, draft_point, draft_system
+
+
+def test_listing_1_as_printed_is_unstable():
+    # Erratum 6: the printed last row [0, 0, j, 0, k, 1] puts +1 where -B3/M3
+    # belongs; that model has an eigenvalue in the right half plane.
+    sys, _ = draft_system(LRAParameters())
+    a = sys.A.copy()
+    a[5, 5] = 1.0
+    assert np.max(np.linalg.eigvals(a).real) > 0
+    assert np.max(np.linalg.eigvals(sys.A).real) <= 1e-9
+
+
+def test_draft_point_leak_at_zeta_one_pulse(draft_grid):
+    # The largest leak of the draft's Figure 2, by its own code path.
+    p = LRAParameters(zeta=1.0, f_n=150.0 * 1.05)
+    flows = draft_point(p, draft_grid, drives.pulse_train(draft_grid, 150.0))
+    leak = 100 * (flows.eso - flows.eld - flows.ebs) / flows.eso
+    assert leak == pytest.approx(1.22, abs=0.01)
+
+
+def test_flows_named(draft_grid):
+    p = LRAParameters()
+    sys, dpar = draft_system(p)
+    u = drives.sine(draft_grid[:3000], 150.0)
+    _, yp = control.forced_response(sys, draft_grid[:3000], u)
+    f = draft_energy_flows(yp, u, dpar)
+    assert f.eso == f[0] and f.Etot == f[-1]
+    assert f.eso == pytest.approx(f.eca + f.elm, rel=1e-12)
