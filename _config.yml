@@ -1,12 +1,45 @@
 title: Energy efficiency of resonant haptic actuators
 author: lra_lib developers
+copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [".venv", "_build", "README.md", "tests", ".pytest_cache", ".hypothesis", "*.egg-info", "lra_lib"]
+exclude_patterns: [".venv", "_build", "README.md", "tests", ".pytest_cache", ".hypothesis",
+                   "*.egg-info", "lra_lib", ".ci"]
+
 execute:
   execute_notebooks: force
   timeout: 300
   allow_errors: false
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  thebe: false
+
 sphinx:
   config:
     nitpicky: true
     nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    nb_render_markdown_format: myst
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "({number})"
+    bibtex_reference_style: author_year
+    html_show_copyright: false
+    suppress_warnings: ["mystnb.unknown_mime_type"]

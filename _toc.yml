@@ -1,2 +1,10 @@
 format: jb-book
 root: book/intro
+chapters:
+  - file: notebooks/q1_model
+  - file: notebooks/q2_energy_flows
+  - file: notebooks/q3_leakage
+  - file: notebooks/q4_experiments
+  - file: notebooks/conclusions
+  - file: notebooks/errata
+  - file: book/references

@@ -21,7 +21,7 @@ import numpy as np
 
 from .parameters import LRAParameters
 
-__all__ = ["DraftFlows", "draft_system", "draft_energy_flows", "draft_point"]
+__all__ = ["DraftFlows", "draft_system", "draft_energy_flows", "draft_point", "draft_rms"]
 
 #: Listing 2's time step. [s]
 DT = 1.0e-4
@@ -134,3 +134,13 @@ def draft_point(p: LRAParameters, T: np.ndarray, U: np.ndarray) -> DraftFlows:
     sys, dpar = draft_system(p)
     _, yp = ctl.forced_response(sys, T, U)
     return draft_energy_flows(yp, U, dpar, dt=float(T[1] - T[0]))
+
+
+def draft_rms(x: np.ndarray, tr: float = TIMERANGE) -> float:
+    """Listing 2's ``RMS(x, tr)``, as written: the RMS of the whole record.
+
+    The listing computes the analysis window ``x[int((len(x) - 1)(1 - tr)):]``
+    and then returns the RMS of all of ``x`` (erratum 7), start-up transient
+    included; ``tr`` therefore has no effect.
+    """
+    return float(np.sqrt(np.mean(np.asarray(x) ** 2)))

@@ -63,7 +63,9 @@ from .parameters import LRAParameters
 from .simulate import Trajectory
 
 __all__ = ["FLOWS", "STORES", "METHODS", "flow_forms", "store_forms",
-           "EnergyLedger", "window_start", "energy_ledger", "ledger_from_moments"]
+           "EnergyLedger", "window_start", "energy_ledger", "ledger_from_moments",
+           "instantaneous_powers", "interval_energies", "stored_energies", "LeakDecomposition",
+           "leak_decomposition"]
 
 #: The primitive power flows (source = lra_mass_input + case_input).
 FLOWS = ("lra_mass_input", "case_input", "lra_damper", "skin_input", "skin_damper")
@@ -313,3 +315,112 @@ def energy_ledger(traj: Trajectory, window: float = 0.25,
     led = ledger_from_moments(a, b, flow_forms(p), store_forms(p), moments, method)
     return EnergyLedger(**{f.name: (v.item() if isinstance(v, np.ndarray) else v)
                            for f in fields(led) for v in [getattr(led, f.name)]})
+
+
+def instantaneous_powers(traj: Trajectory) -> dict:
+    """Every power flow at every sample of a trajectory. [W]
+
+    Returns
+    -------
+    dict of str -> ndarray, shape (N,)
+        ``source`` and each flow of :data:`FLOWS`.
+    """
+    z = np.column_stack([traj.x, traj.u])
+    power = np.einsum("ki,fij,kj->fk", z, flow_forms(traj.params), z)
+    out = {name: power[i] for i, name in enumerate(FLOWS)}
+    out["source"] = out["lra_mass_input"] + out["case_input"]
+    return out
+
+
+def stored_energies(traj: Trajectory) -> dict:
+    """Energy of every store at every sample, and their ``total``. [J]"""
+    e = np.einsum("ki,sij,kj->sk", traj.x, store_forms(traj.params), traj.x)
+    out = {name: e[i] for i, name in enumerate(STORES)}
+    out["total"] = e.sum(axis=0)
+    return out
+
+
+@dataclass(frozen=True)
+class LeakDecomposition:
+    """The draft's leak ``E_so - E_B1 - E_B3`` (its Listing 2), taken apart.
+
+    ``leak = storage + quadrature + endpoints + residual``, every term in
+    joules:
+
+    Attributes
+    ----------
+    leak : the draft's leak, by its own trapezoid sums.
+    storage : the change of stored energy over the window, exact: the term
+        the draft's balance leaves out (erratum 9).
+    quadrature : what the composite trapezoid rule on the sampled powers
+        (both ends weighted 1/2) adds to ``E_so - E_B1 - E_B3`` beyond the
+        exact integrals of the first-order-hold trajectory.
+    endpoints : what the draft's accumulation adds beyond the composite
+        rule: its first sample weighted 1 (halved against a zero), its
+        second-to-last 1/2, and its last sample left out.
+    residual : the exact ledger's residual (round-off).
+    source : the draft's ``E_so``, the denominator of its percentage.
+    """
+
+    leak: float
+    storage: float
+    quadrature: float
+    endpoints: float
+    residual: float
+    source: float
+
+    def percent(self, name: str) -> float:
+        """A term as a percentage of the draft's ``E_so``. [%]"""
+        return 100 * getattr(self, name) / self.source
+
+
+def leak_decomposition(traj: Trajectory, window: float = 0.25) -> LeakDecomposition:
+    """Take the draft's leak apart into its causes over the final ``window``.
+
+    Examples
+    --------
+    >>> from lra_lib import LRAParameters, drives, simulate
+    >>> t = drives.time_grid(400 / 150)
+    >>> traj = simulate.simulate(LRAParameters(zeta=1.0), t, drives.pulse_train(t, 150.0))
+    >>> d = leak_decomposition(traj)
+    >>> bool(abs(d.leak - (d.storage + d.quadrature + d.endpoints + d.residual)) < 1e-15)
+    True
+    """
+    def net(led):
+        return led.source - led.lra_damper - led.skin_damper
+
+    exact = energy_ledger(traj, window, "exact")
+    draft = energy_ledger(traj, window, "trapezoid")
+    start = window_start(len(traj.t), window)
+    p = instantaneous_powers(traj)
+    sampled = {}
+    for name in ("source", "lra_damper", "skin_damper"):
+        seg = p[name][start:]
+        sampled[name] = traj.dt * (seg.sum() - 0.5 * (seg[0] + seg[-1]))
+    net_sampled = sampled["source"] - sampled["lra_damper"] - sampled["skin_damper"]
+    return LeakDecomposition(
+        leak=float(net(draft)), storage=float(exact.stored_change),
+        quadrature=float(net_sampled - net(exact)), endpoints=float(net(draft) - net_sampled),
+        residual=float(exact.residual), source=float(draft.source))
+
+
+def interval_energies(traj: Trajectory) -> dict:
+    """Exact energy of every flow over each sample interval. [J]
+
+    Their cumulative sums are the ledger at every instant:
+    ``cumsum(source) = cumsum(lra_damper) + cumsum(skin_damper) + E(t) - E(0)``.
+
+    Returns
+    -------
+    dict of str -> ndarray, shape (N - 1,)
+        ``source`` and each flow of :data:`FLOWS`.
+    """
+    p = traj.params
+    a, b = state_matrices(p)
+    weights = _interval_weights(a, b, flow_forms(p), traj.dt)
+    u = traj.u
+    w = np.column_stack([traj.x[:-1], u[:-1], np.diff(u) / traj.dt])
+    e = np.einsum("ki,fij,kj->fk", w, weights, w)
+    out = {name: e[i] for i, name in enumerate(FLOWS)}
+    out["source"] = out["lra_mass_input"] + out["case_input"]
+    return out

@@ -43,7 +43,7 @@ from .parameters import LRAParameters
 __all__ = [
     "STATE_NAMES", "N_STATES", "mass_matrix", "damping_matrix",
     "stiffness_matrix", "FORCE_DIRECTIONS", "state_matrices", "state_space",
-    "Modes", "modes", "undamped_frequencies",
+    "Modes", "modes", "undamped_frequencies", "critical_damping_ratio",
 ]
 
 #: Names of the states, in the library's one state order.
@@ -216,3 +216,28 @@ def undamped_frequencies(p: LRAParameters) -> np.ndarray:
     w2 = scipy.linalg.eigh(stiffness_matrix(p), mass_matrix(p), eigvals_only=True)
     w2 = np.where(np.abs(w2) < 1e-9 * np.max(np.abs(w2)), 0.0, w2)
     return np.sqrt(w2) / (2 * np.pi)
+
+
+def critical_damping_ratio(p: LRAParameters, rtol: float = 1e-9) -> float:
+    """The LRA damping ratio zeta at which the LRA's mode stops oscillating.
+
+    Found by bisection on whether the LRA's eigenvalue pair is complex. Without
+    the skin it is ``1 / sqrt(1 + M1/M2)``: the coupled mode's damping ratio is
+    ``zeta sqrt(1 + M1/M2)``.
+
+    Returns
+    -------
+    float
+        Critical zeta. [-]
+    """
+    def oscillates(z):
+        m = modes(p.replace(zeta=z))
+        return m.kind[m.lra_index] == "oscillatory"
+
+    lo, hi = 0.0, 1.0
+    while oscillates(hi):
+        lo, hi = hi, 2 * hi
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if oscillates(mid) else (lo, mid)
+    return 0.5 * (lo + hi)

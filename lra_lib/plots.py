@@ -13,7 +13,7 @@ from matplotlib.colors import LogNorm, TwoSlopeNorm
 
 from .sweep import COLUMNS, SweepTable
 
-__all__ = ["HEATMAP_QUANTITIES", "plot_heatmap"]
+__all__ = ["HEATMAP_QUANTITIES", "plot_heatmap", "draw_schematic"]
 
 #: Quantities of the draft's Figures 2-6 (and eo), with a label and scale.
 #: name -> (colour-bar label, logarithmic colour scale)
@@ -116,4 +116,62 @@ def plot_heatmap(table: SweepTable, quantity: str, ax=None, log: bool | None = N
     if meta:
         ax.set_title(f"{meta.get('drive', '')} drive, {meta.get('method', '')} method",
                      fontsize=10)
+    return ax
+
+
+def _spring(ax, x0, x1, y, label, coils=6, height=0.12):
+    xs = np.linspace(x0 + 0.1 * (x1 - x0), x1 - 0.1 * (x1 - x0), 2 * coils + 1)
+    ys = y + height * np.array([0] + [(-1) ** i for i in range(2 * coils - 1)] + [0])
+    ax.plot([x0, xs[0]], [y, y], "k", lw=1.2)
+    ax.plot(xs, ys, "k", lw=1.2)
+    ax.plot([xs[-1], x1], [y, y], "k", lw=1.2)
+    ax.text((x0 + x1) / 2, y + height + 0.08, label, ha="center", va="bottom")
+
+
+def _damper(ax, x0, x1, y, label, width=0.14):
+    mid = (x0 + x1) / 2
+    ax.plot([x0, mid + 0.05], [y, y], "k", lw=1.2)
+    ax.plot([mid - 0.1, mid + 0.15, mid + 0.15, mid - 0.1],
+            [y + width, y + width, y - width, y - width], "k", lw=1.2)
+    ax.plot([mid + 0.05, mid + 0.05], [y - 0.8 * width, y + 0.8 * width], "k", lw=2)
+    ax.plot([mid + 0.15, x1], [y, y], "k", lw=1.2)
+    ax.text(mid, y - width - 0.08, label, ha="center", va="top")
+
+
+def draw_schematic(ax=None):
+    """The lumped model: M1 -(K1, B1)- M2 -(K2)- M3 -(B3)- hand.
+
+    Positive displacements point right; the actuator force acts as -f on
+    M1 and +f on M2. Returns the axes.
+    """
+    from matplotlib.patches import FancyArrowPatch, Rectangle
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 2.6), layout="constrained")
+    boxes = {"M1\nLRA mass": (0.0, 1.0), "M2\ncase": (2.2, 1.4), "M3\nskin": (5.0, 0.8)}
+    y = 0.0
+    for label, (x, w) in boxes.items():
+        ax.add_patch(Rectangle((x, y - 0.5), w, 1.0, fc="#dde6f0", ec="k", lw=1.2))
+        ax.text(x + w / 2, y, label, ha="center", va="center")
+    _spring(ax, 1.0, 2.2, y + 0.25, "K1")
+    _damper(ax, 1.0, 2.2, y - 0.25, "B1")
+    _spring(ax, 3.6, 5.0, y, "K2")
+    _damper(ax, 5.8, 7.0, y, "B3")
+    ax.add_patch(Rectangle((7.0, -0.6), 0.15, 1.2, fc="none", ec="k", hatch="///", lw=0))
+    ax.plot([7.0, 7.0], [-0.6, 0.6], "k", lw=1.5)
+    ax.text(7.25, 0.0, "hand\n(fixed)", ha="left", va="center")
+    for x, w, name in ((0.0, 1.0, "x1"), (2.2, 1.4, "x2"), (5.0, 0.8, "x3")):
+        ax.add_patch(FancyArrowPatch((x + 0.1, 0.75), (x + 0.7, 0.75),
+                                     arrowstyle="-|>", mutation_scale=12, lw=1.2))
+        ax.text(x + 0.75, 0.75, name, ha="left", va="center")
+    ax.add_patch(FancyArrowPatch((0.8, -0.75), (0.2, -0.75), arrowstyle="-|>",
+                                 mutation_scale=12, lw=1.5, color="C3"))
+    ax.text(0.5, -0.95, "-f", ha="center", va="top", color="C3")
+    ax.add_patch(FancyArrowPatch((2.4, -0.75), (3.0, -0.75), arrowstyle="-|>",
+                                 mutation_scale=12, lw=1.5, color="C3"))
+    ax.text(2.7, -0.95, "+f", ha="center", va="top", color="C3")
+    ax.set_xlim(-0.3, 8.2)
+    ax.set_ylim(-1.3, 1.1)
+    ax.set_aspect("equal")
+    ax.axis("off")
     return ax

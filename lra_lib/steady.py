@@ -31,7 +31,8 @@ import numpy as np
 
 from .parameters import LRAParameters
 
-__all__ = ["SteadyState", "steady_state", "unit_force_response"]
+__all__ = ["SteadyState", "steady_state", "unit_force_response", "skin_transmissibility",
+           "case_motion_ratio", "energy_efficiency_from_momentum"]
 
 
 def _coefficients(params: LRAParameters, zeta=None, f_n=None):
@@ -213,3 +214,52 @@ def steady_state(params: LRAParameters, frequency_hz, force: float = 1.0,
         lra_damper_power=b1 * mean(v2 - v1, v2 - v1),
         skin_input_power=mean(params.k2 * (x2 - x3), v2),
         skin_damper_power=params.b3 * mean(v3, v3))
+
+
+def skin_transmissibility(params: LRAParameters, frequency_hz):
+    """``X3 / X2``: skin motion per case motion, ``K2 / (K2 - w^2 M3 + j w B3)``. [-]"""
+    w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    return params.k2 / (params.k2 - w**2 * params.m3 + 1j * w * params.b3)
+
+
+def case_motion_ratio(params: LRAParameters, frequency_hz):
+    r"""``X2 / X1`` from conservation of momentum alone. [-]
+
+    The actuator force and the LRA's spring and damper are internal to the
+    phone; the only external force is the skin's damper on M3. So
+    :math:`-\omega^2(M_1X_1 + M_2X_2 + M_3X_3) = -j\omega B_3 X_3`, and with
+    :math:`X_3 = T X_2` (:func:`skin_transmissibility`),
+
+    .. math:: \frac{X_2}{X_1} = \frac{-M_1}{M_2 + T\,(M_3 - jB_3/\omega)},
+
+    which does not depend on K1, B1, f_n or zeta: neither does the gain
+    :math:`|X_3/X_1| = |T X_2/X_1|`.
+    """
+    w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    t = skin_transmissibility(params, frequency_hz)
+    return -params.m1 / (params.m2 + t * (params.m3 - 1j * params.b3 / w))
+
+
+def energy_efficiency_from_momentum(params: LRAParameters, frequency_hz, zeta=None):
+    r"""``ee`` in closed form: ``1 / (1 + (B1/B3) |X21/X3|^2)``. [-]
+
+    In a steady state :math:`P_{so} = P_{B1} + P_{B3}` with
+    :math:`P_{B1} = \tfrac12 B_1\omega^2|X_2-X_1|^2` and
+    :math:`P_{B3} = \tfrac12 B_3\omega^2|X_3|^2`. By
+    :func:`case_motion_ratio`, :math:`r = X_2/X_1` and
+    :math:`X_3/(X_2 - X_1) = T r/(r - 1)` do not depend on the LRA's damping,
+    so ``ee`` depends on zeta only through :math:`B_1 \propto \zeta`: for
+    small ``ee`` it is inversely proportional to zeta.
+
+    Parameters
+    ----------
+    params : LRAParameters
+    frequency_hz : array_like
+        Drive frequency. [Hz]
+    zeta : array_like, optional
+        Replaces ``params.zeta`` (broadcast).
+    """
+    r = case_motion_ratio(params, frequency_hz)
+    g = np.abs(skin_transmissibility(params, frequency_hz) * r / (r - 1))
+    _, b1 = _coefficients(params, zeta)
+    return 1.0 / (1.0 + b1 / (params.b3 * g**2))

@@ -33,3 +33,10 @@ def test_flows_named(draft_grid):
     f = draft_energy_flows(yp, u, dpar)
     assert f.eso == f[0] and f.Etot == f[-1]
     assert f.eso == pytest.approx(f.eca + f.elm, rel=1e-12)
+
+
+def test_draft_rms_is_the_whole_record():
+    from lra_lib.draft import draft_rms
+    x = np.concatenate([np.zeros(75), np.ones(25)])
+    assert draft_rms(x) == pytest.approx(0.5)          # not 1.0, the window's RMS
+    assert draft_rms(x, tr=0.5) == draft_rms(x, tr=0.1)

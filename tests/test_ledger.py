@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 
 from lra_lib import LRAParameters, drives, model
 from lra_lib.draft import draft_energy_flows, draft_system
-from lra_lib.ledger import energy_ledger, flow_forms, store_forms, window_start
+from lra_lib.ledger import (energy_ledger, flow_forms, instantaneous_powers, leak_decomposition,
+                             store_forms, stored_energies, window_start)
 from lra_lib.moments import moments_from_states, window_moments
 from lra_lib.simulate import discretize, simulate
 from lra_lib.steady import steady_state
@@ -170,3 +171,61 @@ def test_ledger_closes_for_random_parameters(p, ratio, drive, force):
     for name in ("source", "lra_damper", "skin_damper", "stored_change"):
         assert getattr(led2, name) == pytest.approx(
             4 * getattr(led, name), rel=1e-9, abs=1e-9 * throughput), name
+
+
+def test_instantaneous_powers_and_stores(draft_grid):
+    p = LRAParameters(zeta=0.05)
+    t = draft_grid[:3000]
+    traj = simulate(p, t, drives.sine(t, 150.0))
+    pw = instantaneous_powers(traj)
+    v1, v2, v3 = traj["v1"], traj["v2"], traj["v3"]
+    np.testing.assert_allclose(pw["source"], traj.u * (v2 - v1), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(pw["lra_damper"], p.b1 * (v2 - v1) ** 2, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(pw["skin_input"], p.k2 * (traj["x2"] - traj["x3"]) * v2,
+                               rtol=1e-12, atol=1e-15)
+    st = stored_energies(traj)
+    expected = 0.5 * (p.m1 * v1**2 + p.m2 * v2**2 + p.m3 * v3**2
+                      + p.k1 * (traj["x1"] - traj["x2"])**2 + p.k2 * (traj["x2"] - traj["x3"])**2)
+    np.testing.assert_allclose(st["total"], expected, rtol=1e-12, atol=1e-18)
+    # dE/dt = P_so - P_B1 - P_B3 (central difference, second order in dt)
+    dedt = np.gradient(st["total"], traj.dt)[1:-1]
+    balance = (pw["source"] - pw["lra_damper"] - pw["skin_damper"])[1:-1]
+    assert np.abs(dedt - balance).max() < 2e-3 * np.abs(pw["source"]).max()
+
+
+@pytest.mark.parametrize("zeta, drive", [(0.01, "sine"), (1.0, "pulse")])
+def test_leak_decomposition_adds_up(zeta, drive, draft_grid):
+    p = LRAParameters(zeta=zeta)
+    traj = simulate(p, draft_grid, drives.make_drive(drive, draft_grid, 150.0))
+    d = leak_decomposition(traj)
+    draft = energy_ledger(traj, method="trapezoid")
+    assert d.leak == pytest.approx(draft.source - draft.lra_damper - draft.skin_damper, rel=1e-12)
+    assert d.leak == pytest.approx(d.storage + d.quadrature + d.endpoints + d.residual,
+                                   rel=1e-12)
+    assert abs(d.residual) < 1e-9 * d.source
+    assert d.percent("leak") == pytest.approx(draft.leak_percent, rel=1e-12)
+
+
+def test_sine_quadrature_term_is_the_hold():
+    # For a sine, the sampled power sees the samples of the force, the exact
+    # ledger the held (interpolated) force, whose fundamental is sinc^2(f h)
+    # smaller: the quadrature term is (1/sinc^2 - 1) ~ (w h)^2/12 of E_so.
+    p = LRAParameters(zeta=1.0)
+    f, dt = 125.0, 1e-4
+    t = drives.time_grid(400 / f + dt / 2, dt)
+    d = leak_decomposition(simulate(p, t, drives.sine(t, f)))
+    assert d.quadrature / d.source == pytest.approx(1 - np.sinc(f * dt) ** 2, rel=2e-3)
+
+
+def test_interval_energies_close_the_balance_at_every_instant():
+    from lra_lib.ledger import interval_energies
+    p = LRAParameters(zeta=0.01)
+    t = drives.time_grid(0.1)
+    traj = simulate(p, t, drives.sine(t, 150.0))
+    e = interval_energies(traj)
+    stored = stored_energies(traj)["total"]
+    balance = np.cumsum(e["source"] - e["lra_damper"] - e["skin_damper"])
+    np.testing.assert_allclose(balance, stored[1:] - stored[0], rtol=0,
+                               atol=1e-11 * np.cumsum(np.abs(e["source"]))[-1])
+    led = energy_ledger(traj, window=1.0)
+    assert e["skin_damper"].sum() == pytest.approx(led.skin_damper, rel=1e-12)

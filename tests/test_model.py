@@ -116,3 +116,14 @@ def test_energy_is_conserved_without_damping_or_force():
     traj = simulate(p, t, np.zeros_like(t), x0)
     e = np.einsum("ki,sij,kj->k", traj.x, store_forms(p), traj.x)
     assert np.ptp(e) <= 1e-11 * e[0]
+
+
+def test_critical_damping_without_skin():
+    # two masses: the coupled damping ratio is zeta sqrt(1 + M1/M2)
+    p = LRAParameters(k_skin=1e-9, b_skin=0.0)
+    assert model.critical_damping_ratio(p) == pytest.approx(1 / math.sqrt(1 + p.m1 / p.m2),
+                                                            rel=1e-6)
+    z = model.critical_damping_ratio(LRAParameters())
+    assert 0.95 < z < 1.0
+    assert model.modes(LRAParameters(zeta=z * 0.999)).kind[
+        model.modes(LRAParameters(zeta=z * 0.999)).lra_index] == "oscillatory"

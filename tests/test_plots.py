@@ -44,3 +44,12 @@ def test_draws_on_given_axes(table):
 def test_unknown_quantity(table):
     with pytest.raises(ValueError, match="unknown quantity 'power'"):
         plot_heatmap(table, "power")
+
+
+def test_schematic_names_every_element():
+    from lra_lib.plots import draw_schematic
+    ax = draw_schematic()
+    texts = " ".join(t.get_text() for t in ax.texts)
+    for label in ("M1", "M2", "M3", "K1", "K2", "B1", "B3", "x1", "x2", "x3", "-f", "+f"):
+        assert label in texts, label
+    plt.close(ax.figure)

@@ -98,3 +98,28 @@ def test_bad_steady_arguments(kwargs, match):
 def test_amplitude_name_checked():
     with pytest.raises(ValueError, match="name must be x1, x2, x3 or x21"):
         steady_state(LRAParameters(), 150.0).amplitude("v1")
+
+
+@pytest.mark.parametrize("zeta, f_n, f", [(0.01, 150.0, 150.0), (0.7, 180.0, 120.0),
+                                          (0.0, 100.0, 300.0)])
+def test_gain_follows_from_momentum_alone(zeta, f_n, f):
+    from lra_lib.steady import case_motion_ratio, skin_transmissibility
+    p = LRAParameters(zeta=zeta, f_n=f_n)
+    s = steady_state(p, f)
+    assert complex(s.x2 / s.x1) == pytest.approx(complex(case_motion_ratio(p, f)), rel=1e-9)
+    assert complex(s.x3 / s.x2) == pytest.approx(complex(skin_transmissibility(p, f)), rel=1e-9)
+    # independent of the LRA's K1 and B1:
+    other = steady_state(p.replace(zeta=0.3, f_n=222.0), f)
+    assert other.gain == pytest.approx(s.gain, rel=1e-9)
+
+
+def test_energy_efficiency_closed_form():
+    from lra_lib.steady import energy_efficiency_from_momentum
+    p = LRAParameters()
+    f = np.array([140.0, 150.0, 151.667, 160.0])[:, None]
+    z = np.array([0.0005, 0.01, 0.3, 1.0])[None, :]
+    s = steady_state(p, f, zeta=z)
+    np.testing.assert_allclose(energy_efficiency_from_momentum(p, f, zeta=z), s.ee, rtol=1e-9)
+    # small ee: inversely proportional to zeta
+    e = energy_efficiency_from_momentum(p, 150.0, zeta=np.array([0.1, 1.0]))
+    assert e[0] / e[1] == pytest.approx(10.0, rel=2e-3)
