@@ -43,3 +43,7 @@ sphinx:
     bibtex_reference_style: author_year
     html_show_copyright: false
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    # MathJax is served from the build folder (installed from the npm
+    # registry by `make book`), so equations render with no network.
+    html_static_path: [".venv/mathjax/node_modules"]
+    mathjax_path: "mathjax/es5/tex-mml-chtml.js"

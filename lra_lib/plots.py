@@ -111,7 +111,7 @@ def plot_heatmap(table: SweepTable, quantity: str, ax=None, log: bool | None = N
             for j, z in enumerate(table.zetas):
                 lum = 0.299 * rgba[i, j, 0] + 0.587 * rgba[i, j, 1] + 0.114 * rgba[i, j, 2]
                 ax.text(r, z, f"{values[i, j]:.3g}", ha="center", va="center",
-                        fontsize=6, color="black" if lum > 0.5 else "white")
+                        fontsize=7, color="black" if lum > 0.5 else "white")
     meta = table.meta
     if meta:
         ax.set_title(f"{meta.get('drive', '')} drive, {meta.get('method', '')} method",
