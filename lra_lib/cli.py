@@ -12,6 +12,7 @@ Examples
     lra modes --json
     lra steady --zeta 0.01 --ratio 1.0 --json
     lra simulate --zeta 1 --drive pulse --method trapezoid --json
+    lra steady --drive-mode voltage --voltage 2 --set r_e=12 --json
     lra sweep --drive pulse --method exact --out sweep.csv
     lra plot sweep.csv --quantity leak_percent --out leak.png
     lra bench --json
@@ -28,11 +29,11 @@ import time
 import numpy as np
 
 from .drives import DRIVES, make_drive, time_grid
-from .ledger import METHODS, energy_ledger
+from .electrical import DRIVE_MODES, electrical_ledger, electrical_steady_state
+from .ledger import METHODS
 from .model import modes
 from .parameters import LRAParameters
 from .simulate import simulate
-from .steady import steady_state
 from .sweep import EXPERIMENTS, SWEEP_METHODS, SweepTable, sweep
 
 __all__ = ["main", "parse_overrides"]
@@ -114,7 +115,8 @@ def _build_parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in SI units (f_n [Hz], zeta, m1, m2 [kg], "
-                             "n_contact, k_skin [N/m], b_skin [N s/m], m_skin [kg])")
+                             "n_contact, k_skin [N/m], b_skin [N s/m], m_skin [kg], "
+                             "r_e [ohm], l_e [H], bl [N/A])")
     common.add_argument("--zeta", type=_finite, help="LRA damping ratio")
     common.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -124,14 +126,23 @@ def _build_parser() -> argparse.ArgumentParser:
 
     sub.add_parser("modes", parents=[common], help="eigenvalues of the coupled model")
 
-    p = sub.add_parser("steady", parents=[common], help="periodic steady state under a sine")
-    p.add_argument("--ratio", type=_positive, default=1.0, help="drive frequency / f_n")
-    p.add_argument("--force", type=_positive, default=1.0, help="force amplitude [N]")
+    electrical = argparse.ArgumentParser(add_help=False)
+    electrical.add_argument("--drive-mode", choices=DRIVE_MODES, default="current",
+                            help="'current': the force (Bl i) is prescribed, as the "
+                                 "mechanical model; 'voltage': the coil's voltage is")
+    electrical.add_argument("--force", type=_positive, default=1.0,
+                            help="force amplitude, current drive [N]")
+    electrical.add_argument("--voltage", type=_positive, default=1.0,
+                            help="voltage amplitude, voltage drive [V]")
 
-    p = sub.add_parser("simulate", parents=[common], help="simulate and take the energy ledger")
+    p = sub.add_parser("steady", parents=[common, electrical],
+                       help="periodic steady state under a sine")
+    p.add_argument("--ratio", type=_positive, default=1.0, help="drive frequency / f_n")
+
+    p = sub.add_parser("simulate", parents=[common, electrical],
+                       help="simulate and take the energy ledger")
     p.add_argument("--ratio", type=_positive, default=1.0, help="drive frequency / f_n")
     p.add_argument("--drive", choices=DRIVES, default="sine")
-    p.add_argument("--force", type=_positive, default=1.0, help="force amplitude [N]")
     p.add_argument("--cycles", type=_positive, default=400.0, help="run length in cycles of f_n")
     p.add_argument("--dt", type=_positive, default=1e-4, help="time step [s]")
     p.add_argument("--window", type=_fraction, default=0.25, help="final fraction analysed")
@@ -178,10 +189,17 @@ def _cmd_modes(args, params):
                 params.f_n * math.sqrt(1 + params.m1 / params.m2)}
 
 
+def _drive_amplitude(args, params):
+    """The prescribed amplitude: current (force / Bl) [A] or voltage [V]."""
+    return args.force / params.bl if args.drive_mode == "current" else args.voltage
+
+
 def _cmd_steady(args, params):
     f = args.ratio * params.f_n
-    s = steady_state(params, f, args.force)
-    out = {"drive_frequency_hz": f, "force_n": args.force,
+    es = electrical_steady_state(params, f, args.drive_mode, _drive_amplitude(args, params))
+    s = es.mechanical
+    out = {"drive_frequency_hz": f, "drive_mode": args.drive_mode,
+           "force_n": abs(complex(s.force)),
            "source_power_w": s.source_power, "lra_mass_input_power_w": s.lra_mass_input_power,
            "case_input_power_w": s.case_input_power, "lra_damper_power_w": s.lra_damper_power,
            "skin_input_power_w": s.skin_input_power, "skin_damper_power_w": s.skin_damper_power,
@@ -190,7 +208,13 @@ def _cmd_steady(args, params):
         out[f"{name}_amplitude_m"] = s.amplitude(name)
         out[f"{name}_phase_rad"] = s.phase(name)
     out.update(ee=s.ee, eo_displacement_m_per_n=s.eo_displacement,
-               eo_velocity_m_s_per_n=s.eo_velocity, gain=s.gain)
+               eo_velocity_m_s_per_n=s.eo_velocity, gain=s.gain,
+               current_amplitude_a=abs(complex(es.current)),
+               voltage_amplitude_v=abs(complex(es.voltage)),
+               supply_power_w=es.supply_power, copper_loss_w=es.copper_loss_power,
+               mechanical_power_w=es.mechanical_power,
+               supply_to_skin_efficiency=es.supply_to_skin_efficiency,
+               supply_to_mechanical_efficiency=es.supply_to_mechanical_efficiency)
     return {k: (float(v) if isinstance(v, (float, np.floating, np.ndarray)) else v)
             for k, v in out.items()}
 
@@ -198,10 +222,18 @@ def _cmd_steady(args, params):
 def _cmd_simulate(args, params):
     t = time_grid(args.cycles / params.f_n, args.dt)
     f = args.ratio * params.f_n
-    u = make_drive(args.drive, t, f, args.force)
-    led = energy_ledger(simulate(params, t, u), args.window, args.method)
-    return {"drive": args.drive, "drive_frequency_hz": f, "method": args.method,
-            "window_s": led.duration,
+    amplitude = args.force if args.drive_mode == "current" else args.voltage
+    u = make_drive(args.drive, t, f, amplitude)
+    traj = simulate(params, t, u, drive_mode=args.drive_mode)
+    el = electrical_ledger(traj, args.window, args.method)
+    led = el.mechanical
+    return {"drive": args.drive, "drive_mode": args.drive_mode, "drive_frequency_hz": f,
+            "method": args.method, "window_s": led.duration,
+            "supply_energy_j": el.supply, "copper_loss_j": el.copper_loss,
+            "magnetic_energy_change_j": el.magnetic_change,
+            "supply_to_skin_efficiency": el.supply_to_skin_efficiency,
+            "supply_to_mechanical_efficiency": el.supply_to_mechanical_efficiency,
+            "electrical_residual_j": el.residual,
             "source_energy_j": led.source, "lra_mass_input_energy_j": led.lra_mass_input,
             "case_input_energy_j": led.case_input, "lra_damper_energy_j": led.lra_damper,
             "skin_input_energy_j": led.skin_input, "skin_damper_energy_j": led.skin_damper,

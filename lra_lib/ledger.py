@@ -64,6 +64,7 @@ from .simulate import Trajectory
 
 __all__ = ["FLOWS", "STORES", "METHODS", "flow_forms", "store_forms",
            "EnergyLedger", "window_start", "energy_ledger", "ledger_from_moments",
+           "form_energies", "trajectory_forms",
            "instantaneous_powers", "interval_energies", "stored_energies", "LeakDecomposition",
            "leak_decomposition"]
 
@@ -255,19 +256,7 @@ def ledger_from_moments(a, b, forms_flow, forms_store, moments: WindowMoments,
     method : str
         ``"exact"`` or ``"trapezoid"``.
     """
-    dt = moments.dt
-    if method == "exact":
-        weights = _interval_weights(np.asarray(a), np.asarray(b), forms_flow, dt)
-        energy = np.einsum("...fij,...ij->...f", weights, moments.gram)
-    elif method == "trapezoid":
-        # Listing 2's accumulation: weight 1 on every sample of the window
-        # but the last two; 1/2 on the second-to-last; the last not used.
-        nz = forms_flow.shape[-1]
-        zpen = moments.z_penultimate
-        energy = dt * (np.einsum("...fij,...ij->...f", forms_flow, moments.gram[..., :nz, :nz])
-                       - 0.5 * np.einsum("...i,...fij,...j->...f", zpen, forms_flow, zpen))
-    else:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    energy = form_energies(a, b, forms_flow, moments, method)
     ends = np.stack([moments.x_first, moments.x_last], axis=-2)
     stored = np.einsum("...ki,...sij,...kj->...k", ends, forms_store, ends)
     e = {name: energy[..., i] for i, name in enumerate(FLOWS)}
@@ -276,6 +265,59 @@ def ledger_from_moments(a, b, forms_flow, forms_store, moments: WindowMoments,
         stored_change=stored[..., 1] - stored[..., 0],
         stored_start=stored[..., 0], stored_end=stored[..., 1],
         duration=moments.duration, method=method)
+
+
+def form_energies(a, b, forms, moments: WindowMoments, method: str = "exact"):
+    """Energy of each quadratic power form ``z^T Q z`` over a window. [J]
+
+    Parameters
+    ----------
+    a, b : ndarray
+        State and input matrices, shapes (..., n, n) and (..., n, 1).
+    forms : ndarray, shape (..., n_forms, n + 1, n + 1)
+        Symmetric forms on ``z = [x, u]``.
+    moments : WindowMoments
+        The window's moments.
+    method : str
+        ``"exact"`` (Van Loan integrals of the first-order-hold trajectory)
+        or ``"trapezoid"`` (the draft's sums of sampled powers).
+
+    Returns
+    -------
+    ndarray, shape (..., n_forms)
+    """
+    dt = moments.dt
+    if method == "exact":
+        weights = _interval_weights(np.asarray(a), np.asarray(b), forms, dt)
+        return np.einsum("...fij,...ij->...f", weights, moments.gram)
+    if method == "trapezoid":
+        # Listing 2's accumulation: weight 1 on every sample of the window
+        # but the last two; 1/2 on the second-to-last; the last not used.
+        nz = forms.shape[-1]
+        zpen = moments.z_penultimate
+        return dt * (np.einsum("...fij,...ij->...f", forms, moments.gram[..., :nz, :nz])
+                     - 0.5 * np.einsum("...i,...fij,...j->...f", zpen, forms, zpen))
+    raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+
+
+def trajectory_forms(traj: Trajectory):
+    """State matrices and mechanical flow and store forms for a trajectory.
+
+    For a current (force) drive these are :func:`flow_forms` and
+    :func:`store_forms` on ``[x, f]``; for a voltage drive the same flows
+    with the force ``Bl i`` (:func:`lra_lib.electrical.mechanical_forms`).
+
+    Returns
+    -------
+    a, b, forms_flow, forms_store : ndarray
+    """
+    p = traj.params
+    if traj.drive_mode == "voltage":
+        from .electrical import mechanical_forms, voltage_drive_matrices
+        a, b = voltage_drive_matrices(p)
+        return (a, b) + mechanical_forms(p)
+    a, b = state_matrices(p)
+    return a, b, flow_forms(p), store_forms(p)
 
 
 def energy_ledger(traj: Trajectory, window: float = 0.25,
@@ -309,10 +351,9 @@ def energy_ledger(traj: Trajectory, window: float = 0.25,
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     start = window_start(len(traj.t), window)
-    p = traj.params
-    a, b = state_matrices(p)
+    a, b, qf, qs = trajectory_forms(traj)
     moments = moments_from_states(traj.x[start:], traj.u[start:], traj.dt)
-    led = ledger_from_moments(a, b, flow_forms(p), store_forms(p), moments, method)
+    led = ledger_from_moments(a, b, qf, qs, moments, method)
     return EnergyLedger(**{f.name: (v.item() if isinstance(v, np.ndarray) else v)
                            for f in fields(led) for v in [getattr(led, f.name)]})
 
@@ -326,7 +367,7 @@ def instantaneous_powers(traj: Trajectory) -> dict:
         ``source`` and each flow of :data:`FLOWS`.
     """
     z = np.column_stack([traj.x, traj.u])
-    power = np.einsum("ki,fij,kj->fk", z, flow_forms(traj.params), z)
+    power = np.einsum("ki,fij,kj->fk", z, trajectory_forms(traj)[2], z)
     out = {name: power[i] for i, name in enumerate(FLOWS)}
     out["source"] = out["lra_mass_input"] + out["case_input"]
     return out
@@ -334,7 +375,7 @@ def instantaneous_powers(traj: Trajectory) -> dict:
 
 def stored_energies(traj: Trajectory) -> dict:
     """Energy of every store at every sample, and their ``total``. [J]"""
-    e = np.einsum("ki,sij,kj->sk", traj.x, store_forms(traj.params), traj.x)
+    e = np.einsum("ki,sij,kj->sk", traj.x, trajectory_forms(traj)[3], traj.x)
     out = {name: e[i] for i, name in enumerate(STORES)}
     out["total"] = e.sum(axis=0)
     return out
@@ -415,9 +456,8 @@ def interval_energies(traj: Trajectory) -> dict:
     dict of str -> ndarray, shape (N - 1,)
         ``source`` and each flow of :data:`FLOWS`.
     """
-    p = traj.params
-    a, b = state_matrices(p)
-    weights = _interval_weights(a, b, flow_forms(p), traj.dt)
+    a, b, qf, _ = trajectory_forms(traj)
+    weights = _interval_weights(a, b, qf, traj.dt)
     u = traj.u
     w = np.column_stack([traj.x[:-1], u[:-1], np.diff(u) / traj.dt])
     e = np.einsum("ki,fij,kj->fk", w, weights, w)

@@ -48,6 +48,17 @@ class LRAParameters:
     m_skin : float
         Moving mass of one skin contact; the draft's 0.01 M1 with its
         M1 = 5 g. It does not follow ``m1`` when ``m1`` changes. [kg]
+    r_e : float
+        Coil resistance; 8 ohm, the default of a vendor's LRA model (Qualcomm
+        AudioReach haptics header); common LRAs measure 11-24 ohm. [ohm]
+    l_e : float
+        Coil inductance; 0.04 mH, the same model's default. [H]
+    bl : float
+        Force constant: force per current, and back-EMF per relative
+        velocity; 1 N/A, the same model's default. [N/A]
+
+    The coil's values matter only for the electrical side
+    (:mod:`lra_lib.electrical`); the mechanical model uses none of them.
 
     Raises
     ------
@@ -73,8 +84,12 @@ class LRAParameters:
     k_skin: float = 300.0
     b_skin: float = DRAFT_B_SKIN
     m_skin: float = 0.01 * 0.005
+    r_e: float = 8.0
+    l_e: float = 4.0e-5
+    bl: float = 1.0
 
-    _POSITIVE = {"f_n": "Hz", "m1": "kg", "m2": "kg", "k_skin": "N/m", "m_skin": "kg"}
+    _POSITIVE = {"f_n": "Hz", "m1": "kg", "m2": "kg", "k_skin": "N/m", "m_skin": "kg",
+                 "r_e": "ohm", "l_e": "H", "bl": "N/A"}
     _NON_NEGATIVE = {"zeta": "", "b_skin": "N s/m"}
 
     def __post_init__(self):

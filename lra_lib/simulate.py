@@ -290,21 +290,33 @@ class Trajectory:
     t : ndarray, shape (N,)
         Time grid. [s]
     u : ndarray, shape (N,)
-        Actuator force samples (first-order hold between them). [N]
-    x : ndarray, shape (N, 6)
-        States ``[x1, v1, x2, v2, x3, v3]`` at each sample. [m, m/s]
+        The drive's samples (first-order hold between them): the actuator
+        force [N] for a current drive, the coil voltage [V] for a voltage drive.
+    x : ndarray, shape (N, 6) or (N, 7)
+        States ``[x1, v1, x2, v2, x3, v3]`` at each sample, and the coil
+        current ``i`` for a voltage drive. [m, m/s, A]
     params : LRAParameters
         The model's parameters.
+    drive_mode : str
+        ``"current"`` (the force is prescribed) or ``"voltage"``.
     """
 
     t: np.ndarray
     u: np.ndarray
     x: np.ndarray
     params: LRAParameters
+    drive_mode: str = "current"
+
+    @property
+    def state_names(self) -> tuple:
+        """Names of the columns of ``x``."""
+        return STATE_NAMES + (("i",) if self.drive_mode == "voltage" else ())
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state by name, e.g. ``traj["x3"]``."""
-        return self.x[:, STATE_NAMES.index(name)]
+        if name not in self.state_names:
+            raise KeyError(f"no state {name!r}; states: {', '.join(self.state_names)}")
+        return self.x[:, self.state_names.index(name)]
 
     @property
     def dt(self) -> float:
@@ -313,7 +325,7 @@ class Trajectory:
 
 
 def simulate(params: LRAParameters, t: np.ndarray, u: np.ndarray,
-             x0: np.ndarray | None = None) -> Trajectory:
+             x0: np.ndarray | None = None, drive_mode: str = "current") -> Trajectory:
     """Simulate the model exactly for a first-order-hold drive.
 
     Parameters
@@ -323,9 +335,14 @@ def simulate(params: LRAParameters, t: np.ndarray, u: np.ndarray,
     t : ndarray, shape (N,)
         Uniform time grid. [s]
     u : ndarray, shape (N,)
-        Force samples on ``t``. [N]
-    x0 : ndarray, shape (6,), optional
-        Initial state; rest by default. [m, m/s]
+        Drive samples on ``t``: the actuator force [N] (current drive), or
+        the coil voltage [V] (voltage drive).
+    x0 : ndarray, shape (6,) or (7,), optional
+        Initial state; rest by default. [m, m/s, A]
+    drive_mode : str
+        ``"current"`` (default): the force is prescribed, the coil's current
+        is ``f / Bl``, and the model is the mechanical one. ``"voltage"``:
+        the coil's current is a seventh state (:mod:`lra_lib.electrical`).
 
     Returns
     -------
@@ -352,11 +369,18 @@ def simulate(params: LRAParameters, t: np.ndarray, u: np.ndarray,
         raise ValueError(f"u must have the shape of t {t.shape}, got {u.shape}")
     if not np.all(np.isfinite(u)):
         raise ValueError("u must be finite")
+    if drive_mode == "current":
+        a, b = state_matrices(params)
+    elif drive_mode == "voltage":
+        from .electrical import voltage_drive_matrices
+        a, b = voltage_drive_matrices(params)
+    else:
+        raise ValueError(f"drive_mode must be current or voltage, got {drive_mode!r}")
+    n = a.shape[0]
     if x0 is not None:
         x0 = np.asarray(x0, dtype=float)
-        if x0.shape != (len(STATE_NAMES),) or not np.all(np.isfinite(x0)):
-            raise ValueError(f"x0 must be 6 finite numbers, got shape {x0.shape}")
-    a, b = state_matrices(params)
+        if x0.shape != (n,) or not np.all(np.isfinite(x0)):
+            raise ValueError(f"x0 must be {n} finite numbers, got shape {x0.shape}")
     phi, g0, g1 = discretize(a, b, dt)
     x = propagate(phi, g0, g1, u, x0)
-    return Trajectory(t=t, u=u, x=x, params=params)
+    return Trajectory(t=t, u=u, x=x, params=params, drive_mode=drive_mode)

@@ -31,7 +31,8 @@ import numpy as np
 
 from .parameters import LRAParameters
 
-__all__ = ["SteadyState", "steady_state", "unit_force_response", "skin_transmissibility",
+__all__ = ["SteadyState", "steady_state", "steady_state_from_force", "unit_force_response",
+           "skin_transmissibility",
            "case_motion_ratio", "energy_efficiency_from_momentum"]
 
 
@@ -93,7 +94,7 @@ class SteadyState:
     Attributes
     ----------
     frequency_hz : drive frequency. [Hz]
-    force : force amplitude F. [N]
+    force : force amplitude F, or its complex phasor. [N]
     x1, x2, x3 : complex displacement amplitudes, phase relative to the force. [m]
     source_power : mean power delivered by the actuator. [W]
     lra_mass_input_power, case_input_power : its parts into M1 and M2. [W]
@@ -103,7 +104,7 @@ class SteadyState:
     """
 
     frequency_hz: np.ndarray
-    force: float
+    force: complex
     x1: np.ndarray
     x2: np.ndarray
     x3: np.ndarray
@@ -149,12 +150,12 @@ class SteadyState:
     @property
     def eo_displacement(self):
         """Output efficiency: skin displacement amplitude per newton. [m/N]"""
-        return self.amplitude("x3") / self.force
+        return self.amplitude("x3") / np.abs(self.force)
 
     @property
     def eo_velocity(self):
         """Output efficiency: skin velocity amplitude per newton. [m/(s N)]"""
-        return self.velocity_amplitude("x3") / self.force
+        return self.velocity_amplitude("x3") / np.abs(self.force)
 
     @property
     def gain(self):
@@ -195,9 +196,21 @@ def steady_state(params: LRAParameters, frequency_hz, force: float = 1.0,
     """
     if not (np.isfinite(force) and force > 0):
         raise ValueError(f"force must be finite and > 0 N, got {force!r}")
+    return steady_state_from_force(params, frequency_hz, float(force), zeta, f_n)
+
+
+def steady_state_from_force(params: LRAParameters, frequency_hz, force_phasor,
+                            zeta=None, f_n=None) -> SteadyState:
+    """Steady state for a complex force amplitude ``F`` (``f = Re(F e^{jwt})``).
+
+    The core of :func:`steady_state`; the electrical drive
+    (:mod:`lra_lib.electrical`) passes the force ``Bl I`` of its current.
+    Phases are then relative to whatever the force's phasor is relative to.
+    """
     h1, h2, h3 = unit_force_response(params, frequency_hz, zeta, f_n)
     w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
     _, b1 = _coefficients(params, zeta, f_n)
+    force = force_phasor
     x1, x2, x3 = force * h1, force * h2, force * h3
     v1, v2, v3 = 1j * w * x1, 1j * w * x2, 1j * w * x3
 
@@ -208,7 +221,7 @@ def steady_state(params: LRAParameters, frequency_hz, force: float = 1.0,
     case_in = mean(force, v2)
     freq = np.broadcast_to(np.asarray(frequency_hz, dtype=float), x1.shape)
     return SteadyState(
-        frequency_hz=freq, force=float(force), x1=x1, x2=x2, x3=x3,
+        frequency_hz=freq, force=force, x1=x1, x2=x2, x3=x3,
         source_power=mass_in + case_in,
         lra_mass_input_power=mass_in, case_input_power=case_in,
         lra_damper_power=b1 * mean(v2 - v1, v2 - v1),

@@ -137,3 +137,33 @@ def test_plot_unknown_quantity(tmp_path):
     run("sweep", "--nratio", "2", "--nzeta", "2", "--method", "steady", "--out", str(csv))
     proc = run("plot", str(csv), "--quantity", "power", "--out", str(tmp_path / "p.png"), ok=False)
     assert proc.returncode == 2 and "unknown quantity 'power'" in proc.stderr
+
+
+ELECTRICAL_KEYS = {"supply_power_w", "copper_loss_w", "supply_to_skin_efficiency"}
+
+
+def test_steady_voltage_drive():
+    from lra_lib.electrical import electrical_steady_state
+    out = run_json("steady", "--drive-mode", "voltage", "--voltage", "2", "--set", "r_e=12",
+                   "--ratio", "1.01")
+    assert STEADY_KEYS | ELECTRICAL_KEYS <= set(out)
+    s = electrical_steady_state(LRAParameters(r_e=12.0), 1.01 * 150, "voltage", 2.0)
+    assert out["supply_power_w"] == pytest.approx(float(s.supply_power), rel=1e-12)
+    assert out["copper_loss_w"] == pytest.approx(float(s.copper_loss_power), rel=1e-12)
+    assert out["supply_to_skin_efficiency"] == pytest.approx(
+        float(s.supply_to_skin_efficiency), rel=1e-12)
+
+
+def test_current_drive_is_the_default_and_unchanged():
+    out = run_json("steady", "--ratio", "1.0")
+    assert out["drive_mode"] == "current"
+    s = steady_state(LRAParameters(), 150.0, 1.0)
+    assert out["source_power_w"] == pytest.approx(float(s.source_power), rel=1e-12)
+    assert out["current_amplitude_a"] == pytest.approx(1.0 / LRAParameters().bl)
+
+
+def test_simulate_voltage_drive():
+    out = run_json("simulate", "--drive-mode", "voltage", "--voltage", "2", "--cycles", "60")
+    assert SIM_KEYS <= set(out)
+    assert {"supply_energy_j", "copper_loss_j", "supply_to_skin_efficiency"} <= set(out)
+    assert abs(out["electrical_residual_j"]) < 1e-9 * out["supply_energy_j"]

@@ -13,6 +13,8 @@ def test_defaults_are_the_drafts_table_1():
     assert p.n_contact == 4 and p.k_skin == 300.0
     assert p.b_skin == pytest.approx(1.565, abs=1e-15)   # (0.75 + 2.38) / 2, erratum 2
     assert p.m_skin == pytest.approx(0.01 * 0.005, rel=1e-15)
+    # the coil: a vendor model's defaults (parameters.md)
+    assert (p.r_e, p.l_e, p.bl) == (8.0, 4e-5, 1.0)
 
 
 def test_derived_values():
@@ -45,6 +47,9 @@ def test_replace_unknown_name():
     ("f_n", 0.0, r"f_n must be > 0 Hz, got 0.0"),
     ("k_skin", -300.0, r"k_skin must be > 0 N/m, got -300.0"),
     ("zeta", -0.01, r"zeta must be >= 0, got -0.01"),
+    ("r_e", 0.0, r"r_e must be > 0 ohm, got 0.0"),
+    ("l_e", -1e-5, r"l_e must be > 0 H, got -1e-05"),
+    ("bl", 0.0, r"bl must be > 0 N/A, got 0.0"),
     ("b_skin", -1.0, r"b_skin must be >= 0 N s/m, got -1.0"),
     ("n_contact", 0, r"n_contact must be an integer >= 1, got 0"),
     ("n_contact", 2.5, r"n_contact must be an integer >= 1, got 2.5"),
