@@ -5,6 +5,7 @@ chapters:
   - file: notebooks/q2_energy_flows
   - file: notebooks/q3_leakage
   - file: notebooks/q4_experiments
+  - file: notebooks/battery_view
   - file: notebooks/conclusions
   - file: notebooks/errata
   - file: book/references

@@ -148,7 +148,8 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--window", type=_fraction, default=0.25, help="final fraction analysed")
     p.add_argument("--method", choices=METHODS, default="exact")
 
-    p = sub.add_parser("sweep", parents=[common], help="the draft's grid study, to CSV")
+    p = sub.add_parser("sweep", parents=[common, electrical],
+                       help="the draft's grid study, to CSV")
     p.add_argument("--nratio", type=_count, default=10)
     p.add_argument("--nzeta", type=_count, default=10)
     p.add_argument("--ratio-range", type=_positive, nargs=2, default=(0.95, 1.05),
@@ -160,7 +161,6 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--experiment", choices=EXPERIMENTS, default="drive",
                    help="'drive': sweep the drive frequency (the text); 'natural': "
                         "sweep the LRA's f_n at a fixed drive (Listing 1)")
-    p.add_argument("--force", type=_positive, default=1.0, help="force amplitude [N]")
     p.add_argument("--cycles", type=_positive, default=400.0)
     p.add_argument("--dt", type=_positive, default=1e-4, help="time step [s]")
     p.add_argument("--window", type=_fraction, default=0.25)
@@ -251,7 +251,8 @@ def _cmd_sweep(args, params):
     table = sweep(params, args.nratio, args.nzeta, tuple(args.ratio_range),
                   tuple(args.zeta_range), args.drive, args.method, args.experiment,
                   args.cycles, args.dt, args.window, args.force,
-                  progress=lambda done, total: _progress(f"sweep: {done}/{total} rows"))
+                  progress=lambda done, total: _progress(f"sweep: {done}/{total} rows"),
+                  drive_mode=args.drive_mode, voltage=args.voltage)
     seconds = time.perf_counter() - t0
     table.to_csv(args.out)
     return {"out": args.out, "rows": table.n_ratio * table.n_zeta, "seconds": seconds,

@@ -43,7 +43,7 @@ from .simulate import Trajectory
 from .steady import SteadyState, steady_state_from_force, unit_force_response
 
 __all__ = ["DRIVE_MODES", "ELECTRICAL_STATE_NAMES", "voltage_drive_matrices",
-           "mechanical_forms", "ElectricalLedger", "electrical_ledger",
+           "mechanical_forms", "electrical_forms", "ElectricalLedger", "electrical_ledger",
            "ElectricalSteadyState", "electrical_steady_state", "motional_impedance"]
 
 DRIVE_MODES = ("current", "voltage")
@@ -97,8 +97,16 @@ def mechanical_forms(p: LRAParameters) -> tuple[np.ndarray, np.ndarray]:
     return qf, qs
 
 
-def _electrical_forms(p):
-    """Supply ``V i`` and copper loss ``R i^2`` on ``[x, i, V]``; magnetic store."""
+def electrical_forms(p: LRAParameters) -> tuple[np.ndarray, np.ndarray]:
+    """Supply ``V i`` and copper loss ``R i^2`` on ``[x, i, V]``, and the magnetic store.
+
+    Returns
+    -------
+    flows : ndarray, shape (2, 8, 8)
+        Forms of the supply's power and the copper loss. [W]
+    magnetic : ndarray, shape (7, 7)
+        Form of ``L_e i^2 / 2`` on ``[x, i]``. [J]
+    """
     n = N_STATES + 2
     flows = np.stack([_sym(n, (_V, _I, 1.0)), _sym(n, (_I, _I, p.r_e))])
     magnetic = _sym(N_STATES + 1, (_I, _I, 0.5 * p.l_e))
@@ -169,7 +177,7 @@ def electrical_ledger(traj: Trajectory, window: float = 0.25,
     start = window_start(len(traj.t), window)
     if traj.drive_mode == "voltage":
         a, b = voltage_drive_matrices(p)
-        flows, magnetic = _electrical_forms(p)
+        flows, magnetic = electrical_forms(p)
         mom = moments_from_states(traj.x[start:], traj.u[start:], traj.dt)
         supply, copper = form_energies(a, b, flows, mom, method)
         ends = traj.x[[start, -1]]

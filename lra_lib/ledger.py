@@ -145,6 +145,8 @@ def _interval_weights(a, b, forms, dt):
     norm = np.max(np.abs(f).sum(axis=-2)) * dt
     doublings = max(0, int(np.ceil(np.log2(norm)))) if norm > 0 else 0
     tau = dt / 2**doublings
+    batch = np.broadcast_shapes(f.shape[:-2], q.shape[:-3])
+    q = np.broadcast_to(q, batch + q.shape[-3:])
     fb = np.broadcast_to(f[..., None, :, :], q.shape)
     m = np.zeros(q.shape[:-2] + (2 * nw, 2 * nw))
     m[..., :nw, :nw] = -np.swapaxes(fb, -1, -2) * tau

@@ -27,13 +27,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .drives import make_drive, time_grid, DRIVES
-from .ledger import (flow_forms, ledger_from_moments, store_forms, window_start,
+from .electrical import (DRIVE_MODES, electrical_forms, electrical_steady_state,
+                         mechanical_forms, voltage_drive_matrices)
+from .ledger import (flow_forms, form_energies, ledger_from_moments, store_forms, window_start,
                      METHODS as LEDGER_METHODS)
 from .model import N_STATES, state_matrices
 from .moments import window_moments
 from .parameters import LRAParameters
 from .simulate import discretize
-from .steady import steady_state
 
 __all__ = ["EXPERIMENTS", "SWEEP_METHODS", "COLUMNS", "SweepTable", "sweep"]
 
@@ -64,6 +65,12 @@ COLUMNS = {
     "x2_amplitude_m": ("case displacement amplitude", "m"),
     "x3_amplitude_m": ("skin displacement amplitude", "m"),
     "x21_amplitude_m": ("LRA stroke x2 - x1 amplitude", "m"),
+    "current_amplitude_a": ("coil current amplitude", "A"),
+    "voltage_amplitude_v": ("coil voltage amplitude", "V"),
+    "supply_energy_j": ("energy from the electrical supply", "J"),
+    "copper_loss_j": ("dissipation in the coil's resistance", "J"),
+    "supply_to_skin_efficiency": ("E_B3 / E_supply", "-"),
+    "supply_to_mechanical_efficiency": ("E_mech / E_supply", "-"),
 }
 
 
@@ -170,9 +177,9 @@ def _distinct(grid):
     return grid
 
 
-def _pick(i):
-    """Weights that pick entry ``i`` of the interval vector ``[x, u, du/dt]``."""
-    c = np.zeros(N_STATES + 2)
+def _pick(i, n=N_STATES):
+    """Weights that pick entry ``i`` of the interval vector ``[x, u, du/dt]`` (n states)."""
+    c = np.zeros(n + 2)
     c[i] = 1.0
     return c
 
@@ -181,7 +188,8 @@ def sweep(params: LRAParameters | None = None, n_ratio: int = 10, n_zeta: int = 
           ratio_range=(0.95, 1.05), zeta_range=(0.01, 1.0), drive: str = "sine",
           method: str = "exact", experiment: str = "drive", cycles: float = 400,
           dt: float = 1.0e-4, window: float = 0.25, force: float = 1.0,
-          rows_per_batch: int = 10, progress=None) -> SweepTable:
+          rows_per_batch: int = 10, progress=None, drive_mode: str = "current",
+          voltage: float = 1.0) -> SweepTable:
     """Run the draft's study on an ``n_ratio`` x ``n_zeta`` grid.
 
     Parameters
@@ -206,11 +214,16 @@ def sweep(params: LRAParameters | None = None, n_ratio: int = 10, n_zeta: int = 
     window : float
         Final fraction of the run used for the energies. [-]
     force : float
-        Force amplitude. [N]
+        Force amplitude, current drive. [N]
     rows_per_batch : int
         Grid rows simulated per batch (bounds memory).
     progress : callable, optional
         Called as ``progress(done_rows, n_ratio)`` after each batch.
+    drive_mode : str
+        ``"current"`` (the force ``Bl i`` prescribed; the default) or
+        ``"voltage"`` (the coil's voltage prescribed, :mod:`lra_lib.electrical`).
+    voltage : float
+        Voltage amplitude, voltage drive. [V]
 
     Returns
     -------
@@ -235,6 +248,11 @@ def sweep(params: LRAParameters | None = None, n_ratio: int = 10, n_zeta: int = 
         raise ValueError("method 'steady' needs the sine drive (a steady state of one frequency)")
     if not (np.isfinite(force) and force > 0):
         raise ValueError(f"force must be finite and > 0 N, got {force!r}")
+    if drive_mode not in DRIVE_MODES:
+        raise ValueError(f"drive_mode must be current or voltage, got {drive_mode!r}")
+    if not (np.isfinite(voltage) and voltage > 0):
+        raise ValueError(f"voltage must be finite and > 0 V, got {voltage!r}")
+    amplitude = force if drive_mode == "current" else voltage
     if not (np.isfinite(cycles) and cycles > 0):
         raise ValueError(f"cycles must be finite and > 0, got {cycles!r}")
 
@@ -249,25 +267,30 @@ def sweep(params: LRAParameters | None = None, n_ratio: int = 10, n_zeta: int = 
     duration = (len(t) - 1 - start) * dt
     out = {"ratio": r, "zeta": z, "drive_frequency_hz": f_drive, "f_n_hz": f_n}
     if method == "steady":
-        out.update(_steady_columns(params, f_drive, f_n, z, force, duration))
+        out.update(_steady_columns(params, f_drive, f_n, z, drive_mode, amplitude, duration))
         if progress is not None:
             progress(n_ratio, n_ratio)
     else:
-        out.update(_time_domain_columns(params, f_drive, f_n, z, t, start, drive,
-                                        method, force, rows_per_batch, progress))
+        out.update(_time_domain_columns(params, f_drive, f_n, z, t, start, drive, method,
+                                        drive_mode, amplitude, rows_per_batch, progress))
     meta = {"experiment": experiment, "drive": drive, "method": method,
-            "cycles": cycles, "dt": dt, "window": window, "force": force,
+            "drive_mode": drive_mode, "cycles": cycles, "dt": dt, "window": window,
+            "force": force if drive_mode == "current" else None,
+            "voltage": voltage if drive_mode == "voltage" else None,
             "window_duration_s": duration, "params": params.as_dict()}
     return SweepTable(columns={k: np.asarray(v, dtype=float).ravel() for k, v in out.items()},
                       n_ratio=n_ratio, n_zeta=n_zeta, meta=meta)
 
 
-def _steady_columns(params, f_drive, f_n, z, force, duration):
-    s = steady_state(params, f_drive, force, zeta=z, f_n=f_n)
+def _steady_columns(params, f_drive, f_n, z, drive_mode, amplitude, duration):
+    prescribed = amplitude / params.bl if drive_mode == "current" else amplitude
+    es = electrical_steady_state(params, f_drive, drive_mode, prescribed, zeta=z, f_n=f_n)
+    s = es.mechanical
     energies = {
         "source_energy_j": s.source_power, "lra_mass_input_energy_j": s.lra_mass_input_power,
         "case_input_energy_j": s.case_input_power, "lra_damper_energy_j": s.lra_damper_power,
         "skin_input_energy_j": s.skin_input_power, "skin_damper_energy_j": s.skin_damper_power,
+        "supply_energy_j": es.supply_power, "copper_loss_j": es.copper_loss_power,
     }
     cols = {k: v * duration for k, v in energies.items()}
     src = cols["source_energy_j"]
@@ -278,12 +301,52 @@ def _steady_columns(params, f_drive, f_n, z, force, duration):
         leak_percent=100 * residual / src, ee=s.ee,
         eo_displacement_m_per_n=s.eo_displacement, eo_velocity_m_s_per_n=s.eo_velocity,
         gain=s.gain, x1_amplitude_m=s.amplitude("x1"), x2_amplitude_m=s.amplitude("x2"),
-        x3_amplitude_m=s.amplitude("x3"), x21_amplitude_m=s.amplitude("x21"))
+        x3_amplitude_m=s.amplitude("x3"), x21_amplitude_m=s.amplitude("x21"),
+        current_amplitude_a=np.abs(es.current), voltage_amplitude_v=np.abs(es.voltage),
+        supply_to_skin_efficiency=es.supply_to_skin_efficiency,
+        supply_to_mechanical_efficiency=es.supply_to_mechanical_efficiency)
     return cols
 
 
-def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, force,
-                         rows_per_batch, progress):
+def _system(p, drive_mode):
+    """State matrices and mechanical forms of one grid point."""
+    if drive_mode == "voltage":
+        return voltage_drive_matrices(p) + mechanical_forms(p)
+    return state_matrices(p) + (flow_forms(p), store_forms(p))
+
+
+def _electrical_columns(ps, drive_mode, a, b, mom, method, led, u_ends):
+    """Supply, copper loss and coil amplitudes of a batch (see lra_lib.electrical)."""
+    p0 = ps[0][0]
+    n = a.shape[-1]
+    if drive_mode == "voltage":
+        forms = np.array([[electrical_forms(p)[0] for p in row] for row in ps])
+        supply, copper = np.moveaxis(form_energies(a, b, forms, mom, method), -1, 0)
+        half_l = np.array([[0.5 * p.l_e for p in row] for row in ps])
+        magnetic = half_l * (mom.x_last[..., n - 1] ** 2 - mom.x_first[..., n - 1] ** 2)
+        supply_check = supply
+        current = np.sqrt(2) * mom.rms(_pick(n - 1, n))
+        voltage = np.sqrt(2) * mom.rms(_pick(n, n))
+    else:
+        r, l, bl = p0.r_e, p0.l_e, p0.bl
+        copper_form = np.zeros((1, n + 1, n + 1))
+        copper_form[0, n, n] = r / bl**2
+        copper = form_energies(a, b, copper_form, mom, method)[..., 0]
+        magnetic = 0.5 * l / bl**2 * (u_ends[..., 1] ** 2 - u_ends[..., 0] ** 2)
+        supply_check = copper + magnetic + led.source
+        current = np.sqrt(2) * mom.rms(_pick(n, n)) / bl
+        weights = np.zeros(n + 2)
+        weights[[1, 3]] = -bl, bl                    # back-EMF Bl (v2 - v1)
+        weights[n], weights[n + 1] = r / bl, l / bl  # R i + L di/dt
+        voltage = np.sqrt(2) * mom.rms(weights)
+    return {"supply_energy_j": supply_check, "copper_loss_j": copper,
+            "current_amplitude_a": current, "voltage_amplitude_v": voltage,
+            "supply_to_skin_efficiency": led.skin_damper / supply_check,
+            "supply_to_mechanical_efficiency": led.source / supply_check}
+
+
+def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, drive_mode,
+                         amplitude, rows_per_batch, progress):
     n_ratio, n_zeta = z.shape
     dt = float(t[1] - t[0])
     names = list(COLUMNS)[4:]
@@ -297,21 +360,22 @@ def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, force
         zz, ff = np.broadcast_arrays(zz, ff)
         ps = [[params.replace(zeta=float(zv), f_n=float(fv)) for zv, fv in zip(zr, fr)]
               for zr, fr in zip(zz, ff)]
-        mats = [[state_matrices(p) for p in row] for row in ps]
-        a = np.array([[m[0] for m in row] for row in mats])
-        b = np.array([[m[1] for m in row] for row in mats])
-        qf = np.array([[flow_forms(p) for p in row] for row in ps])
-        qs = np.array([[store_forms(p) for p in row] for row in ps])
+        parts = [[_system(p, drive_mode) for p in row] for row in ps]
+        a, b, qf, qs = (np.array([[m[k] for m in row] for row in parts]) for k in range(4))
+        n = a.shape[-1]
         fd = _distinct(f_drive[rows])
-        u = np.array([[make_drive(drive, t, float(f), force) for f in row] for row in fd])
+        u = np.array([[make_drive(drive, t, float(f), amplitude) for f in row] for row in fd])
         phi, g0, g1 = discretize(a, b, dt)
         mom = window_moments(phi, g0, g1, u, start, dt)
         led = ledger_from_moments(a, b, qf, qs, mom, method)
-        amp = {name: np.sqrt(2) * mom.rms_about_mean(_pick(i))
+        amp = {name: np.sqrt(2) * mom.rms_about_mean(_pick(i, n))
                for name, i in (("x1", 0), ("x2", 2), ("x3", 4))}
-        amp["x21"] = np.sqrt(2) * mom.rms_about_mean(_pick(2) - _pick(0))
-        v3 = np.sqrt(2) * mom.rms_about_mean(_pick(5))
-        f_amp = np.sqrt(2) * mom.rms(_pick(6))
+        amp["x21"] = np.sqrt(2) * mom.rms_about_mean(_pick(2, n) - _pick(0, n))
+        v3 = np.sqrt(2) * mom.rms_about_mean(_pick(5, n))
+        force_index = n - 1 if drive_mode == "voltage" else n
+        f_amp = np.sqrt(2) * mom.rms(_pick(force_index, n))
+        if drive_mode == "voltage":
+            f_amp = f_amp * params.bl
         block = {
             "source_energy_j": led.source, "lra_mass_input_energy_j": led.lra_mass_input,
             "case_input_energy_j": led.case_input, "lra_damper_energy_j": led.lra_damper,
@@ -323,6 +387,8 @@ def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, force
             "x1_amplitude_m": amp["x1"], "x2_amplitude_m": amp["x2"],
             "x3_amplitude_m": amp["x3"], "x21_amplitude_m": amp["x21"],
         }
+        block.update(_electrical_columns(ps, drive_mode, a, b, mom, method, led,
+                                         u[..., [start, -1]]))
         for name in names:
             cols[name][rows] = np.broadcast_to(block[name], cols[name][rows].shape)
         if progress is not None:

@@ -102,3 +102,38 @@ def test_bad_sweep_arguments(kwargs, match):
 def test_unknown_column():
     with pytest.raises(KeyError, match="no column 'power'"):
         sweep(n_ratio=1, n_zeta=1, method="steady")["power"]
+
+
+@pytest.mark.parametrize("drive_mode", ["current", "voltage"])
+def test_electrical_columns_equal_single_runs(drive_mode):
+    from lra_lib.electrical import electrical_ledger
+    table = sweep(n_ratio=2, n_zeta=2, drive="pulse", cycles=100, drive_mode=drive_mode,
+                  voltage=2.0, force=0.5)
+    t = drives.time_grid(100 / 150)
+    amplitude = 0.5 if drive_mode == "current" else 2.0
+    for row in range(4):
+        p = LRAParameters(zeta=table["zeta"][row])
+        u = drives.pulse_train(t, table["drive_frequency_hz"][row], amplitude)
+        led = electrical_ledger(simulate(p, t, u, drive_mode=drive_mode))
+        assert table["supply_energy_j"][row] == pytest.approx(led.supply, rel=1e-9)
+        assert table["copper_loss_j"][row] == pytest.approx(led.copper_loss, rel=1e-9)
+        assert table["skin_damper_energy_j"][row] == pytest.approx(led.mechanical.skin_damper,
+                                                                   rel=1e-9)
+        if drive_mode == "voltage":
+            assert abs(led.residual) < 1e-9 * led.supply
+
+
+@pytest.mark.parametrize("drive_mode", ["current", "voltage"])
+def test_electrical_time_domain_sweep_agrees_with_steady_state(drive_mode):
+    exact = sweep(n_ratio=3, n_zeta=3, drive_mode=drive_mode)
+    steady = sweep(n_ratio=3, n_zeta=3, drive_mode=drive_mode, method="steady")
+    for col in ("supply_to_skin_efficiency", "supply_to_mechanical_efficiency",
+                "current_amplitude_a", "voltage_amplitude_v"):
+        np.testing.assert_allclose(exact[col], steady[col], rtol=1e-2, err_msg=col)
+
+
+def test_bad_drive_mode():
+    with pytest.raises(ValueError, match="drive_mode must be current or voltage"):
+        sweep(drive_mode="power")
+    with pytest.raises(ValueError, match="voltage must be finite and > 0 V"):
+        sweep(drive_mode="voltage", voltage=0.0)
