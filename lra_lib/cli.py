@@ -13,6 +13,7 @@ Examples
     lra steady --zeta 0.01 --ratio 1.0 --json
     lra simulate --zeta 1 --drive pulse --method trapezoid --json
     lra steady --drive-mode voltage --voltage 2 --set r_e=12 --json
+    lra burst --cycles 4 --brake 2 --amplitude 2 --json
     lra sweep --drive pulse --method exact --out sweep.csv
     lra plot sweep.csv --quantity leak_percent --out leak.png
     lra bench --json
@@ -30,6 +31,8 @@ import numpy as np
 
 from .drives import DRIVES, make_drive, time_grid
 from .electrical import DRIVE_MODES, electrical_ledger, electrical_steady_state
+from .haptics import EVENT_KINDS, haptic_event
+from .perception import CONDITIONS, describe, threshold_displacement
 from .ledger import METHODS
 from .model import modes
 from .parameters import LRAParameters
@@ -116,7 +119,7 @@ def _build_parser() -> argparse.ArgumentParser:
     common.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in SI units (f_n [Hz], zeta, m1, m2 [kg], "
                              "n_contact, k_skin [N/m], b_skin [N s/m], m_skin [kg], "
-                             "r_e [ohm], l_e [H], bl [N/A])")
+                             "r_e [ohm], l_e [H], bl [N/A], stroke_limit [m])")
     common.add_argument("--zeta", type=_finite, help="LRA damping ratio")
     common.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -147,6 +150,21 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=_positive, default=1e-4, help="time step [s]")
     p.add_argument("--window", type=_fraction, default=0.25, help="final fraction analysed")
     p.add_argument("--method", choices=METHODS, default="exact")
+
+    p = sub.add_parser("burst", parents=[common],
+                       help="one haptic event from rest: energy, peak skin motion, timing")
+    p.add_argument("--ratio", type=_positive, default=1.0, help="event frequency / f_n")
+    p.add_argument("--kind", choices=EVENT_KINDS, default="burst",
+                   help="'burst': --cycles of sine then --brake antiphase cycles; "
+                        "'pulse': one rectangular pulse of half a period")
+    p.add_argument("--cycles", type=_positive, default=4.0, help="cycles of drive")
+    p.add_argument("--brake", type=_finite, default=0.0, help="cycles of antiphase braking")
+    p.add_argument("--drive-mode", choices=DRIVE_MODES, default="voltage")
+    p.add_argument("--amplitude", type=_positive, default=1.0,
+                   help="drive amplitude: voltage [V], or force [N] for a current drive")
+    p.add_argument("--dt", type=_positive, default=1e-5, help="time step [s]")
+    p.add_argument("--threshold", choices=CONDITIONS, default="grasp",
+                   help="detection threshold for the just-perceptible energy")
 
     p = sub.add_parser("sweep", parents=[common, electrical],
                        help="the draft's grid study, to CSV")
@@ -214,9 +232,12 @@ def _cmd_steady(args, params):
                supply_power_w=es.supply_power, copper_loss_w=es.copper_loss_power,
                mechanical_power_w=es.mechanical_power,
                supply_to_skin_efficiency=es.supply_to_skin_efficiency,
-               supply_to_mechanical_efficiency=es.supply_to_mechanical_efficiency)
+               supply_to_mechanical_efficiency=es.supply_to_mechanical_efficiency,
+               stroke_limit_m=params.stroke_limit,
+               exceeds_stroke_limit=bool(s.amplitude("x21") > params.stroke_limit))
     return {k: (float(v) if isinstance(v, (float, np.floating, np.ndarray)) else v)
             for k, v in out.items()}
+
 
 
 def _cmd_simulate(args, params):
@@ -234,12 +255,34 @@ def _cmd_simulate(args, params):
             "supply_to_skin_efficiency": el.supply_to_skin_efficiency,
             "supply_to_mechanical_efficiency": el.supply_to_mechanical_efficiency,
             "electrical_residual_j": el.residual,
+            "peak_stroke_m": float(np.abs(traj["x1"] - traj["x2"]).max()),
+            "stroke_limit_m": params.stroke_limit,
+            "exceeds_stroke_limit": bool(np.abs(traj["x1"] - traj["x2"]).max()
+                                         > params.stroke_limit),
             "source_energy_j": led.source, "lra_mass_input_energy_j": led.lra_mass_input,
             "case_input_energy_j": led.case_input, "lra_damper_energy_j": led.lra_damper,
             "skin_input_energy_j": led.skin_input, "skin_damper_energy_j": led.skin_damper,
             "stored_energy_change_j": led.stored_change, "residual_j": led.residual,
             "relative_residual": led.relative_residual, "leak_percent": led.leak_percent,
             "ee": led.ee}
+
+
+def _cmd_burst(args, params):
+    f = args.ratio * params.f_n
+    if args.brake < 0:
+        raise ValueError(f"--brake must be >= 0 cycles, got {args.brake!r}")
+    e = haptic_event(params, f, args.kind, args.cycles, args.brake, args.amplitude,
+                     args.drive_mode, args.dt)
+    out = {"frequency_hz": f, "kind": args.kind, "drive_mode": args.drive_mode,
+           "amplitude": args.amplitude, "stroke_limit_m": params.stroke_limit}
+    out.update(e.as_dict())
+    out["energy_per_event_j"] = e.supply_energy_j
+    threshold = float(threshold_displacement(min(f, 300.0), args.threshold))
+    out["threshold_condition"] = describe(args.threshold)
+    out["threshold_displacement_m"] = threshold
+    out["perceptible"] = bool(e.peak_skin_displacement_m >= threshold)
+    out["just_perceptible_energy_j"] = e.scaled_to_peak(threshold)
+    return out
 
 
 def _progress(text):
@@ -283,6 +326,7 @@ def _cmd_bench(args, params):
 
 
 _COMMANDS = {"modes": _cmd_modes, "steady": _cmd_steady, "simulate": _cmd_simulate,
+             "burst": _cmd_burst,
              "sweep": _cmd_sweep, "plot": _cmd_plot, "bench": _cmd_bench}
 
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 __all__ = ["time_grid", "time_step", "sine", "pulse_train", "tone_burst",
-           "DRIVES", "make_drive"]
+           "braked_burst", "DRIVES", "make_drive"]
 
 #: Names of the periodic drives known to :func:`make_drive`.
 DRIVES = ("sine", "pulse")
@@ -124,6 +124,41 @@ def tone_burst(t: np.ndarray, frequency: float, n_cycles: float,
     tau = t - start
     on = (tau >= 0) & (tau <= n_cycles / frequency)
     return np.where(on, amplitude * np.sin(2 * np.pi * frequency * tau), 0.0)
+
+
+def braked_burst(t: np.ndarray, frequency: float, n_cycles: float, brake_cycles: float,
+                 amplitude: float = 1.0, start: float = 0.0) -> np.ndarray:
+    """A tone burst followed by an antiphase tail that brakes the ringing. [N or V]
+
+    ``n_cycles`` of ``amplitude sin(2 pi f (t - start))``, then
+    ``brake_cycles`` of the same sine with the opposite sign (a 180 degree
+    phase jump), then zero. With ``brake_cycles = 0`` it is
+    :func:`tone_burst`.
+
+    Parameters
+    ----------
+    t : ndarray
+        Time grid. [s]
+    frequency : float
+        Tone frequency. [Hz]
+    n_cycles : float
+        Cycles of drive, > 0. [-]
+    brake_cycles : float
+        Cycles of antiphase braking, >= 0. [-]
+    amplitude : float
+        Amplitude of the drive and of the brake.
+    start : float
+        Start time. [s]
+    """
+    if not (np.isfinite(brake_cycles) and brake_cycles >= 0):
+        raise ValueError(f"brake_cycles must be a finite number >= 0, got {brake_cycles!r}")
+    drive = tone_burst(t, frequency, n_cycles, amplitude, start)
+    if brake_cycles == 0:
+        return drive
+    tau = np.asarray(t, dtype=float) - start
+    t_end = n_cycles / frequency
+    brake = (tau > t_end) & (tau <= t_end + brake_cycles / frequency)
+    return np.where(brake, -amplitude * np.sin(2 * np.pi * frequency * tau), drive)
 
 
 def make_drive(kind: str, t: np.ndarray, frequency: float,

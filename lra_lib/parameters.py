@@ -56,6 +56,10 @@ class LRAParameters:
     bl : float
         Force constant: force per current, and back-EMF per relative
         velocity; 1 N/A, the same model's default. [N/A]
+    stroke_limit : float
+        Largest travel of the moving mass in its housing, |x1 - x2|; results
+        that need more are flagged. 0.5 mm is an assumption (no source gives
+        one), to be set for a real LRA. [m]
 
     The coil's values matter only for the electrical side
     (:mod:`lra_lib.electrical`); the mechanical model uses none of them.
@@ -87,9 +91,10 @@ class LRAParameters:
     r_e: float = 8.0
     l_e: float = 4.0e-5
     bl: float = 1.0
+    stroke_limit: float = 5.0e-4
 
     _POSITIVE = {"f_n": "Hz", "m1": "kg", "m2": "kg", "k_skin": "N/m", "m_skin": "kg",
-                 "r_e": "ohm", "l_e": "H", "bl": "N/A"}
+                 "r_e": "ohm", "l_e": "H", "bl": "N/A", "stroke_limit": "m"}
     _NON_NEGATIVE = {"zeta": "", "b_skin": "N s/m"}
 
     def __post_init__(self):

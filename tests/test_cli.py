@@ -167,3 +167,28 @@ def test_simulate_voltage_drive():
     assert SIM_KEYS <= set(out)
     assert {"supply_energy_j", "copper_loss_j", "supply_to_skin_efficiency"} <= set(out)
     assert abs(out["electrical_residual_j"]) < 1e-9 * out["supply_energy_j"]
+
+
+def test_burst():
+    from lra_lib.haptics import haptic_event
+    out = run_json("burst", "--cycles", "4", "--brake", "2", "--amplitude", "2", "--zeta", "0.05")
+    e = haptic_event(LRAParameters(zeta=0.05), 150.0, n_cycles=4, brake_cycles=2, amplitude=2.0)
+    assert out["energy_per_event_j"] == pytest.approx(e.supply_energy_j, rel=1e-12)
+    assert out["peak_skin_displacement_m"] == pytest.approx(e.peak_skin_displacement_m, rel=1e-12)
+    assert {"rise_time_s", "decay_time_s", "peak_skin_velocity_m_s", "exceeds_stroke_limit",
+            "just_perceptible_energy_j", "threshold_condition"} <= set(out)
+    assert out["just_perceptible_energy_j"] < out["energy_per_event_j"]
+
+
+def test_stroke_is_flagged():
+    out = run_json("steady", "--zeta", "0.01", "--set", "stroke_limit=1e-3")
+    assert out["x21_amplitude_m"] > 1e-3 and out["exceeds_stroke_limit"] is True
+    out = run_json("steady", "--zeta", "1", "--set", "stroke_limit=1e-3")
+    assert out["exceeds_stroke_limit"] is False
+    out = run_json("simulate", "--zeta", "0.01", "--cycles", "100")
+    assert out["exceeds_stroke_limit"] is True and out["peak_stroke_m"] > 5e-4
+
+
+def test_bad_burst_argument():
+    proc = run("burst", "--brake", "-1", ok=False)
+    assert proc.returncode == 2 and "--brake must be >= 0" in proc.stderr

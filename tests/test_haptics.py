@@ -1,0 +1,93 @@
+"""Haptic events: bursts, braking, pulses, their metrics; perception thresholds."""
+import numpy as np
+import pytest
+
+from lra_lib import LRAParameters, drives
+from lra_lib.electrical import electrical_ledger
+from lra_lib.haptics import event_metrics, haptic_event, single_pulse
+from lra_lib.perception import describe, threshold_displacement
+from lra_lib.simulate import simulate
+
+
+def test_braked_burst_shape():
+    t = drives.time_grid(0.05, 1e-5)
+    f = 150.0
+    u = drives.braked_burst(t, f, 3, 1, 2.0)
+    drive = t <= 3 / f
+    brake = (t > 3 / f) & (t <= 4 / f)
+    np.testing.assert_allclose(u[drive], 2 * np.sin(2 * np.pi * f * t[drive]), atol=1e-12)
+    np.testing.assert_allclose(u[brake], -2 * np.sin(2 * np.pi * f * t[brake]), atol=1e-12)
+    assert np.all(u[t > 4 / f] == 0)
+    np.testing.assert_array_equal(drives.braked_burst(t, f, 3, 0), drives.tone_burst(t, f, 3))
+    with pytest.raises(ValueError, match="brake_cycles must be"):
+        drives.braked_burst(t, f, 3, -1)
+
+
+def test_event_energy_is_the_ledger_and_scales_with_amplitude_squared():
+    p = LRAParameters(zeta=0.05)
+    e1 = haptic_event(p, 151.67, n_cycles=4, amplitude=1.0)
+    e2 = haptic_event(p, 151.67, n_cycles=4, amplitude=2.0)
+    assert e2.supply_energy_j == pytest.approx(4 * e1.supply_energy_j, rel=1e-9)
+    assert e2.peak_skin_displacement_m == pytest.approx(2 * e1.peak_skin_displacement_m, rel=1e-9)
+    assert e1.scaled_to_peak(e2.peak_skin_displacement_m) == pytest.approx(e2.supply_energy_j,
+                                                                           rel=1e-9)
+    # from rest to rest: the supply's energy is all dissipated
+    assert e1.supply_energy_j == pytest.approx(
+        e1.copper_loss_j + e1.mechanical_energy_j, rel=1e-6)
+
+
+def test_braking_shortens_the_ring_down():
+    p = LRAParameters(zeta=0.01)
+    free = haptic_event(p, 151.67, n_cycles=4, brake_cycles=0)
+    braked = haptic_event(p, 151.67, n_cycles=4, brake_cycles=2)
+    assert braked.decay_time_s < 0.5 * free.decay_time_s
+    # without braking, the decay follows the mode: 10 % after ln(10)/(zeta' w)
+    from lra_lib.electrical import voltage_drive_matrices
+    lam = np.linalg.eigvals(voltage_drive_matrices(p)[0])
+    rate = -lam[np.argmax(np.abs(lam.imag))].real
+    assert free.decay_time_s == pytest.approx(np.log(10) / rate, rel=0.1)
+
+
+def test_rise_time_of_a_resonant_burst():
+    # a burst at the mode from rest rises as 1 - e^{-rate t}; 10 % to 90 % of
+    # a 4-cycle burst's peak is then a fixed fraction of its length
+    e = haptic_event(LRAParameters(zeta=0.01), 151.67, n_cycles=4)
+    assert 0.5 * e.drive_end_s < e.rise_time_s < e.drive_end_s
+
+
+def test_stroke_flag():
+    p = LRAParameters(zeta=0.01, stroke_limit=1e-4)
+    e = haptic_event(p, 151.67, n_cycles=4, amplitude=2.0)
+    assert e.exceeds_stroke_limit and e.peak_stroke_m > 1e-4
+    ok = haptic_event(p.replace(stroke_limit=1e-2), 151.67, n_cycles=4, amplitude=2.0)
+    assert not ok.exceeds_stroke_limit
+
+
+def test_pulse_and_current_drive_events():
+    p = LRAParameters(zeta=0.05)
+    e = haptic_event(p, 151.67, kind="pulse", amplitude=2.0)
+    assert e.drive_end_s == pytest.approx(0.5 / 151.67)
+    t = drives.time_grid(0.3, 1e-5)
+    u = single_pulse(t, 1e-3, 0.5)
+    traj = simulate(p, t, u)
+    ev = event_metrics(traj, 1e-3, 150.0)
+    assert ev.supply_energy_j == pytest.approx(electrical_ledger(traj, window=1.0).supply)
+    with pytest.raises(ValueError, match="kind must be burst or pulse"):
+        haptic_event(p, 150.0, kind="chirp")
+    with pytest.raises(ValueError, match="width must be"):
+        single_pulse(t, 0.0)
+
+
+def test_thresholds():
+    f = np.array([20.0, 40.0, 80.0, 250.0, 300.0, 400.0])
+    probe = threshold_displacement(f, "probe")
+    assert probe[3] == pytest.approx(1e-7)                        # the anchor
+    assert probe[0] == probe[1]                                   # flat below 40 Hz
+    assert probe[1] / probe[2] == pytest.approx(4.0)              # -12 dB per octave
+    assert np.isnan(probe[5])
+    grasp = threshold_displacement(f, "grasp")
+    db = 20 * np.log10(probe[:5] / grasp[:5])
+    assert db[1] == pytest.approx(9.8) and db[4] == pytest.approx(18.5)  # Brisben et al.
+    assert "Brisben" in describe("grasp") and "rule of thumb" in describe("probe")
+    with pytest.raises(ValueError, match="condition must be probe or grasp"):
+        threshold_displacement(150.0, "palm")
