@@ -71,6 +71,7 @@ COLUMNS = {
     "copper_loss_j": ("dissipation in the coil's resistance", "J"),
     "supply_to_skin_efficiency": ("E_B3 / E_supply", "-"),
     "supply_to_mechanical_efficiency": ("E_mech / E_supply", "-"),
+    "exceeds_stroke_limit": ("1 where the stroke amplitude exceeds params.stroke_limit", "-"),
 }
 
 
@@ -278,6 +279,7 @@ def sweep(params: LRAParameters | None = None, n_ratio: int = 10, n_zeta: int = 
             "force": force if drive_mode == "current" else None,
             "voltage": voltage if drive_mode == "voltage" else None,
             "window_duration_s": duration, "params": params.as_dict()}
+    out["exceeds_stroke_limit"] = (np.asarray(out["x21_amplitude_m"]) > params.stroke_limit)
     return SweepTable(columns={k: np.asarray(v, dtype=float).ravel() for k, v in out.items()},
                       n_ratio=n_ratio, n_zeta=n_zeta, meta=meta)
 
@@ -349,7 +351,7 @@ def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, drive
                          amplitude, rows_per_batch, progress):
     n_ratio, n_zeta = z.shape
     dt = float(t[1] - t[0])
-    names = list(COLUMNS)[4:]
+    names = [c for c in list(COLUMNS)[4:] if c != "exceeds_stroke_limit"]
     cols = {name: np.empty((n_ratio, n_zeta)) for name in names}
     for r0 in range(0, n_ratio, rows_per_batch):
         rows = slice(r0, min(r0 + rows_per_batch, n_ratio))

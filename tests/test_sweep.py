@@ -137,3 +137,10 @@ def test_bad_drive_mode():
         sweep(drive_mode="power")
     with pytest.raises(ValueError, match="voltage must be finite and > 0 V"):
         sweep(drive_mode="voltage", voltage=0.0)
+
+
+def test_stroke_column():
+    t = sweep(n_ratio=3, n_zeta=3, method="steady", params=LRAParameters(stroke_limit=1e-3))
+    flagged = t["exceeds_stroke_limit"] == 1
+    np.testing.assert_array_equal(flagged, t["x21_amplitude_m"] > 1e-3)
+    assert flagged.any() and not flagged.all()
