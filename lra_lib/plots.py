@@ -73,9 +73,8 @@ def plot_heatmap(table: SweepTable, quantity: str, ax=None, log: bool | None = N
     """
     if quantity not in table.columns:
         raise ValueError(f"unknown quantity {quantity!r}; known: {', '.join(table.columns)}")
-    label, default_log = HEATMAP_QUANTITIES.get(
-        quantity, (f"{COLUMNS.get(quantity, (quantity, '-'))[0]} "
-                   f"[{COLUMNS.get(quantity, (quantity, '-'))[1]}]", False))
+    description, unit = COLUMNS.get(quantity, (quantity, "-"))
+    label, default_log = HEATMAP_QUANTITIES.get(quantity, (f"{description} [{unit}]", False))
     values = table.grid(quantity)
     log = default_log if log is None else log
     if log and not np.all(values > 0):

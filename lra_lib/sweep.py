@@ -324,9 +324,6 @@ def _electrical_columns(ps, drive_mode, a, b, mom, method, led, u_ends):
     if drive_mode == "voltage":
         forms = np.array([[electrical_forms(p)[0] for p in row] for row in ps])
         supply, copper = np.moveaxis(form_energies(a, b, forms, mom, method), -1, 0)
-        half_l = np.array([[0.5 * p.l_e for p in row] for row in ps])
-        magnetic = half_l * (mom.x_last[..., n - 1] ** 2 - mom.x_first[..., n - 1] ** 2)
-        supply_check = supply
         current = np.sqrt(2) * mom.rms(_pick(n - 1, n))
         voltage = np.sqrt(2) * mom.rms(_pick(n, n))
     else:
@@ -335,16 +332,17 @@ def _electrical_columns(ps, drive_mode, a, b, mom, method, led, u_ends):
         copper_form[0, n, n] = r / bl**2
         copper = form_energies(a, b, copper_form, mom, method)[..., 0]
         magnetic = 0.5 * l / bl**2 * (u_ends[..., 1] ** 2 - u_ends[..., 0] ** 2)
-        supply_check = copper + magnetic + led.source
+        # the prescribed current fixes the voltage, so the supply is the sum
+        supply = copper + magnetic + led.source
         current = np.sqrt(2) * mom.rms(_pick(n, n)) / bl
         weights = np.zeros(n + 2)
         weights[[1, 3]] = -bl, bl                    # back-EMF Bl (v2 - v1)
         weights[n], weights[n + 1] = r / bl, l / bl  # R i + L di/dt
         voltage = np.sqrt(2) * mom.rms(weights)
-    return {"supply_energy_j": supply_check, "copper_loss_j": copper,
+    return {"supply_energy_j": supply, "copper_loss_j": copper,
             "current_amplitude_a": current, "voltage_amplitude_v": voltage,
-            "supply_to_skin_efficiency": led.skin_damper / supply_check,
-            "supply_to_mechanical_efficiency": led.source / supply_check}
+            "supply_to_skin_efficiency": led.skin_damper / supply,
+            "supply_to_mechanical_efficiency": led.source / supply}
 
 
 def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, drive_mode,
