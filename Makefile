@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 MATHJAX_VERSION := 3.2.2
 MATHJAX := $(VENV)/mathjax/node_modules/mathjax/es5/tex-mml-chtml.js
 
-.PHONY: venv test book bench nbref clean
+.PHONY: venv test book browser chromium bench nbref clean
 
 venv: $(STAMP)
 
@@ -28,6 +28,15 @@ $(MATHJAX):
 
 book: $(STAMP) $(MATHJAX)
 	$(BIN)/jupyter-book build . -W -n --keep-going
+
+# Debian's Chromium and its driver, for the browser test of the built report.
+chromium:
+	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver)
+
+# Every page of the built report in headless Chromium (after `make book`).
+browser: $(STAMP) chromium
+	LRA_REQUIRE_BROWSER=1 $(BIN)/python -m pytest tests/test_report_browser.py
 
 bench: $(STAMP)
 	$(BIN)/lra bench

@@ -21,6 +21,7 @@ bibtex_bibfiles:
   - book/references.bib
 
 html:
+  favicon: book/favicon.svg
   use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false
@@ -32,6 +33,8 @@ launch_buttons:
   thebe: false
 
 sphinx:
+  local_extensions:
+    dedupe_assets: book/_ext
   config:
     nitpicky: true
     nb_execution_raise_on_error: true
@@ -42,6 +45,8 @@ sphinx:
     math_eqref_format: "({number})"
     bibtex_reference_style: author_year
     html_show_copyright: false
+    html_context:
+      default_mode: light
     suppress_warnings: ["mystnb.unknown_mime_type"]
     # MathJax is served from the build folder (installed from the npm
     # registry by `make book`), so equations render with no network.

@@ -1,0 +1,169 @@
+"""The built report in a real browser: whole, offline, every equation and figure.
+
+Opens every page of ``_build/html`` in headless Chromium (Debian's
+``chromium`` and ``chromium-driver``; ``make browser`` installs them when
+missing), served from a local HTTP server, and checks that
+
+* the browser logs no console error and no request fails or leaves the
+  machine (everything, MathJax included, comes from the build folder);
+* every equation is typeset by MathJax, with no raw TeX left;
+* every image has loaded (natural width > 0);
+* every internal link resolves, to a page and, with a fragment, to an id;
+
+and saves a screenshot of each page under ``_build/screenshots/``.
+
+Without a built book or a browser the tests are skipped, unless
+``LRA_REQUIRE_BROWSER=1`` (as CI sets after ``make book``), when that is a
+failure.
+"""
+import functools
+import http.server
+import json
+import os
+import re
+import shutil
+import threading
+from pathlib import Path
+from urllib.parse import unquote, urljoin, urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+SHOTS = ROOT / "_build" / "screenshots"
+CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
+REQUIRED = os.environ.get("LRA_REQUIRE_BROWSER") == "1"
+# Every page of the report; _static and _sources hold theme templates and sources.
+PAGES = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
+               if p.relative_to(HTML).parts[0] not in ("_static", "_sources")) \
+    if HTML.exists() else []
+
+
+def _missing():
+    if not (HTML / "index.html").exists():
+        return "the book is not built (make book)"
+    if not (CHROMIUM and CHROMEDRIVER):
+        return "chromium and chromedriver are not installed (make browser installs them)"
+    return None
+
+
+if _missing():
+    if REQUIRED:
+        raise RuntimeError(f"browser test required but {_missing()}")
+    pytest.skip(_missing(), allow_module_level=True)
+
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture(scope="module")
+def server():
+    handler = functools.partial(_QuietHandler, directory=str(HTML))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}/"
+    httpd.shutdown()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
+                 "--window-size=1300,2000"):
+        opts.add_argument(flag)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    driver.set_script_timeout(60)
+    yield driver
+    driver.quit()
+
+
+WAIT_FOR_MATHJAX = """
+const done = arguments[arguments.length - 1];
+const settle = () => setTimeout(() => done(true), 200);
+if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
+  MathJax.startup.promise.then(settle, () => done(false));
+} else if (document.querySelector('.math')) {
+  setTimeout(() => done(!!(window.MathJax && MathJax.startup)), 5000);
+} else { settle(); }
+"""
+
+PAGE_FACTS = """
+const maths = Array.from(document.querySelectorAll('.math'));
+return {
+  math: maths.length,
+  typeset: maths.filter(m => m.querySelector('mjx-container')).length,
+  rawTex: maths.filter(m => !m.querySelector('mjx-container')).map(m => m.textContent.slice(0, 60)),
+  images: Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]),
+  links: Array.from(document.querySelectorAll('a[href]')).map(a => a.getAttribute('href')),
+};
+"""
+
+
+def _network_problems(driver, base):
+    problems = []
+    for entry in driver.get_log("performance"):
+        msg = json.loads(entry["message"])["message"]
+        method, params = msg.get("method"), msg.get("params", {})
+        if method == "Network.requestWillBeSent":
+            url = params["request"]["url"]
+            if not (url.startswith(base) or url.startswith(("data:", "blob:", "about:"))):
+                problems.append(f"request leaves the machine: {url}")
+        elif method == "Network.loadingFailed" and not params.get("canceled"):
+            problems.append(f"request failed: {params.get('errorText')}")
+        elif method == "Network.responseReceived":
+            status = params["response"]["status"]
+            if status >= 400:
+                problems.append(f"HTTP {status}: {params['response']['url']}")
+    return problems
+
+
+def _ids(path, cache={}):
+    if path not in cache:
+        cache[path] = set(re.findall(r'\bid="([^"]+)"', path.read_text(errors="replace")))
+    return cache[path]
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_page_is_whole(page, server, browser):
+    browser.get_log("performance")
+    browser.get_log("browser")
+    browser.get(server + page)
+    assert browser.execute_async_script(WAIT_FOR_MATHJAX), f"{page}: MathJax did not start"
+    facts = browser.execute_script(PAGE_FACTS)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    browser.save_screenshot(str(SHOTS / (page.replace("/", "__")[:-5] + ".png")))
+
+    errors = [e["message"] for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert not errors, f"{page}: console errors: {errors}"
+    problems = _network_problems(browser, server)
+    assert not problems, f"{page}: {problems}"
+    assert facts["typeset"] == facts["math"], f"{page}: raw TeX left: {facts['rawTex']}"
+    broken = [src for src, complete, width in facts["images"] if not (complete and width > 0)]
+    assert not broken, f"{page}: images not loaded: {broken}"
+
+    page_url = browser.current_url          # index.html redirects to the first chapter
+    for href in facts["links"]:
+        target = urlparse(urljoin(page_url, href))
+        if f"{target.scheme}://{target.netloc}/" != server:
+            continue                                  # external links are not followed
+        path = HTML / unquote(target.path.lstrip("/"))
+        if path.is_dir():
+            path = path / "index.html"
+        assert path.exists(), f"{page}: broken link {href}"
+        if target.fragment and path.suffix == ".html":
+            assert unquote(target.fragment) in _ids(path), f"{page}: no anchor for {href}"
+
+
+def test_every_chapter_has_a_page():
+    for md in (ROOT / "notebooks").glob("*.md"):
+        assert f"notebooks/{md.stem}.html" in PAGES, md.stem
