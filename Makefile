@@ -26,8 +26,19 @@ test: $(STAMP)
 $(MATHJAX):
 	npm install --no-save --no-audit --no-fund --prefix $(VENV)/mathjax mathjax@$(MATHJAX_VERSION)
 
+# `make book SET="n_contact=2 m2=0.18"` rebuilds the whole report with those
+# parameters (SI units, names as LRAParameters) into _build/set-<values>/.
+SET ?=
+SETDIR := _build/set-$(shell printf '%s' '$(SET)' | tr -c 'A-Za-z0-9.=_-' '_')
+
 book: $(STAMP) $(MATHJAX)
+ifeq ($(strip $(SET)),)
 	$(BIN)/jupyter-book build . -W -n --keep-going
+else
+	$(BIN)/python -c "from lra_lib.study import study_parameters; study_parameters('$(SET)')"
+	LRA_SET='$(SET)' $(BIN)/jupyter-book build . --path-output $(SETDIR) -W -n --keep-going
+	@echo "report with SET=$(SET): $(SETDIR)/_build/html/index.html"
+endif
 
 # Debian's Chromium and its driver, for the browser test of the built report.
 chromium:

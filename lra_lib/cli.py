@@ -50,34 +50,18 @@ class _Parser(argparse.ArgumentParser):
 
 
 def parse_overrides(items, zeta=None) -> LRAParameters:
-    """Parameters from ``NAME=VALUE`` strings (and an optional zeta).
+    """Parameters from ``--set NAME=VALUE`` strings (and an optional zeta).
 
     Raises
     ------
     ValueError
         For a malformed item, an unknown name, or an invalid value.
     """
-    changes = {}
-    for item in items or ():
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
-        if name not in LRAParameters.field_names():
-            raise ValueError(f"--set: unknown parameter {name!r}; known: "
-                             f"{', '.join(LRAParameters.field_names())}")
-        try:
-            value = float(text)
-        except ValueError:
-            raise ValueError(f"--set {name}: {text!r} is not a number") from None
-        if name == "n_contact":
-            if not value.is_integer():
-                raise ValueError(f"n_contact must be an integer >= 1, got {text!r}")
-            value = int(value)
-        changes[name] = value
-    if zeta is not None:
-        changes["zeta"] = zeta
-    return LRAParameters().replace(**changes)
+    try:
+        params = LRAParameters.from_overrides(items)
+    except ValueError as exc:
+        raise ValueError(f"--set: {exc}") from None
+    return params if zeta is None else params.replace(zeta=zeta)
 
 
 def _finite(text):

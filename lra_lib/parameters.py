@@ -166,6 +166,40 @@ class LRAParameters:
         return dataclasses.replace(self, **changes)
 
     @classmethod
+    def from_overrides(cls, items) -> "LRAParameters":
+        """The draft's parameters with ``NAME=VALUE`` strings applied (SI units).
+
+        Raises
+        ------
+        ValueError
+            For a malformed item, an unknown name, or an invalid value.
+
+        Examples
+        --------
+        >>> LRAParameters.from_overrides(["n_contact=2", "m2=0.18"]).k2
+        600.0
+        """
+        changes = {}
+        for item in items or ():
+            name, sep, text = str(item).partition("=")
+            name = name.strip()
+            if not sep or not name:
+                raise ValueError(f"expected NAME=VALUE, got {item!r}")
+            if name not in cls.field_names():
+                raise ValueError(f"unknown parameter {name!r}; known: "
+                                 f"{', '.join(cls.field_names())}")
+            try:
+                value = float(text)
+            except ValueError:
+                raise ValueError(f"{name}: {text!r} is not a number") from None
+            if name == "n_contact":
+                if not value.is_integer():
+                    raise ValueError(f"n_contact must be an integer >= 1, got {text!r}")
+                value = int(value)
+            changes[name] = value
+        return cls(**changes)
+
+    @classmethod
     def field_names(cls) -> tuple[str, ...]:
         """Names of the stored fields, in declaration order."""
         return tuple(f.name for f in dataclasses.fields(cls))

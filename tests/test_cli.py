@@ -110,7 +110,7 @@ def test_bench_small():
     (["steady", "--zeta", "-1"], "zeta must be >= 0"),
     (["steady", "--ratio", "0"], "must be > 0"),
     (["steady", "--ratio", "abc"], "is not a number"),
-    (["modes", "--set", "m2"], "--set expects NAME=VALUE"),
+    (["modes", "--set", "m2"], "--set: expected NAME=VALUE"),
     (["modes", "--set", "mass=1"], "unknown parameter 'mass'"),
     (["modes", "--set", "m2=heavy"], "'heavy' is not a number"),
     (["modes", "--set", "n_contact=2.5"], "n_contact must be an integer"),
