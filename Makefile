@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 MATHJAX_VERSION := 3.2.2
 MATHJAX := $(VENV)/mathjax/node_modules/mathjax/es5/tex-mml-chtml.js
 
-.PHONY: venv test book browser chromium bench nbref clean
+.PHONY: venv test book browser chromium lab bench nbref clean
 
 venv: $(STAMP)
 
@@ -48,6 +48,12 @@ chromium:
 # Every page of the built report in headless Chromium (after `make book`).
 browser: $(STAMP) chromium
 	LRA_REQUIRE_BROWSER=1 $(BIN)/python -m pytest tests/test_report_browser.py
+
+# The live explorer in JupyterLab, bound to localhost.
+lab: $(STAMP)
+	$(BIN)/jupytext --to ipynb --update explorer/lra_explorer.md -o explorer/lra_explorer.ipynb 2>/dev/null || \
+	  $(BIN)/jupytext --to ipynb explorer/lra_explorer.md -o explorer/lra_explorer.ipynb
+	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser $(if $(filter 0,$(shell id -u)),--allow-root) explorer/lra_explorer.ipynb
 
 bench: $(STAMP)
 	$(BIN)/lra bench

@@ -2,7 +2,7 @@ title: Energy efficiency of resonant haptic actuators
 author: lra_lib developers
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [".venv", "_build", "README.md", "tests", ".pytest_cache", ".hypothesis",
+exclude_patterns: [".venv", "_build", "README.md", "tests", ".pytest_cache", ".hypothesis", "explorer",
                    "*.egg-info", "lra_lib", ".ci"]
 
 execute:

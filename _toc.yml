@@ -6,6 +6,7 @@ chapters:
   - file: notebooks/q3_leakage
   - file: notebooks/q4_experiments
   - file: notebooks/battery_view
+  - file: book/explorer
   - file: notebooks/conclusions
   - file: notebooks/errata
   - file: book/references
