@@ -127,10 +127,10 @@ def _network_problems(driver, base):
     return problems
 
 
-def _ids(path, cache={}):
-    if path not in cache:
-        cache[path] = set(re.findall(r'\bid="([^"]+)"', path.read_text(errors="replace")))
-    return cache[path]
+@functools.lru_cache(maxsize=None)
+def _ids(path):
+    """Every id of an HTML file: the targets of its fragment links."""
+    return frozenset(re.findall(r'\bid="([^"]+)"', path.read_text(errors="replace")))
 
 
 @pytest.mark.parametrize("page", PAGES)
