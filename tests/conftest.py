@@ -1,8 +1,17 @@
 """Shared fixtures: the draft's parameters and time grid."""
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from lra_lib import LRAParameters, drives
+
+# In CI the property tests draw the same examples every run (reproducible);
+# locally they explore new ones.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 @pytest.fixture
