@@ -232,6 +232,7 @@ def _cmd_simulate(args, params):
     traj = simulate(params, t, u, drive_mode=args.drive_mode)
     el = electrical_ledger(traj, args.window, args.method)
     led = el.mechanical
+    stroke = float(np.abs(traj["x1"] - traj["x2"]).max())
     return {"drive": args.drive, "drive_mode": args.drive_mode, "drive_frequency_hz": f,
             "method": args.method, "window_s": led.duration,
             "supply_energy_j": el.supply, "copper_loss_j": el.copper_loss,
@@ -239,10 +240,8 @@ def _cmd_simulate(args, params):
             "supply_to_skin_efficiency": el.supply_to_skin_efficiency,
             "supply_to_mechanical_efficiency": el.supply_to_mechanical_efficiency,
             "electrical_residual_j": el.residual,
-            "peak_stroke_m": float(np.abs(traj["x1"] - traj["x2"]).max()),
-            "stroke_limit_m": params.stroke_limit,
-            "exceeds_stroke_limit": bool(np.abs(traj["x1"] - traj["x2"]).max()
-                                         > params.stroke_limit),
+            "peak_stroke_m": stroke, "stroke_limit_m": params.stroke_limit,
+            "exceeds_stroke_limit": stroke > params.stroke_limit,
             "source_energy_j": led.source, "lra_mass_input_energy_j": led.lra_mass_input,
             "case_input_energy_j": led.case_input, "lra_damper_energy_j": led.lra_damper,
             "skin_input_energy_j": led.skin_input, "skin_damper_energy_j": led.skin_damper,

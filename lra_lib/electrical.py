@@ -43,7 +43,8 @@ from .simulate import Trajectory
 from .steady import SteadyState, steady_state_from_force, unit_force_response
 
 __all__ = ["DRIVE_MODES", "ELECTRICAL_STATE_NAMES", "voltage_drive_matrices",
-           "mechanical_forms", "electrical_forms", "ElectricalLedger", "electrical_ledger",
+           "mechanical_forms", "electrical_forms", "coil_energies", "ElectricalLedger",
+           "electrical_ledger",
            "ElectricalSteadyState", "electrical_steady_state", "motional_impedance"]
 
 DRIVE_MODES = ("current", "voltage")
@@ -97,20 +98,60 @@ def mechanical_forms(p: LRAParameters) -> tuple[np.ndarray, np.ndarray]:
     return qf, qs
 
 
-def electrical_forms(p: LRAParameters) -> tuple[np.ndarray, np.ndarray]:
-    """Supply ``V i`` and copper loss ``R i^2`` on ``[x, i, V]``, and the magnetic store.
+def electrical_forms(p: LRAParameters) -> np.ndarray:
+    """Supply ``V i`` and copper loss ``R_e i^2`` as forms on ``[x, i, V]``. [W]
 
     Returns
     -------
-    flows : ndarray, shape (2, 8, 8)
-        Forms of the supply's power and the copper loss. [W]
-    magnetic : ndarray, shape (7, 7)
-        Form of ``L_e i^2 / 2`` on ``[x, i]``. [J]
+    ndarray, shape (2, 8, 8)
     """
     n = N_STATES + 2
-    flows = np.stack([_sym(n, (_V, _I, 1.0)), _sym(n, (_I, _I, p.r_e))])
-    magnetic = _sym(N_STATES + 1, (_I, _I, 0.5 * p.l_e))
-    return flows, magnetic
+    return np.stack([_sym(n, (_V, _I, 1.0)), _sym(n, (_I, _I, p.r_e))])
+
+
+def coil_energies(p: LRAParameters, drive_mode: str, a, b, moments, method: str,
+                  u_ends, mechanical_source):
+    """Supply, copper loss and change of magnetic energy over a (batched) window. [J]
+
+    The batched core of :func:`electrical_ledger`, shared with the sweeps.
+
+    Parameters
+    ----------
+    p : LRAParameters
+        Gives the coil's R_e, L_e and Bl.
+    drive_mode : str
+        ``"voltage"``: ``a``, ``b`` and ``moments`` are of the 7-state model,
+        and the supply's energy is integrated on its own. ``"current"``: they
+        are of the mechanical model with the force as input; the current is
+        ``u / Bl`` and the supply's energy is the sum of copper loss,
+        magnetic change and ``mechanical_source`` (the voltage follows from
+        the prescribed current).
+    a, b : ndarray
+        State and input matrices.
+    moments : WindowMoments
+        The window's moments.
+    method : str
+        ``"exact"`` or ``"trapezoid"``.
+    u_ends : ndarray, shape (..., 2)
+        The drive's samples at the window's first and last sample.
+    mechanical_source : ndarray
+        The coil's mechanical work over the window (the mechanical ledger's
+        ``source``). [J]
+
+    Returns
+    -------
+    supply, copper_loss, magnetic_change : ndarray
+    """
+    if drive_mode == "voltage":
+        supply, copper = np.moveaxis(form_energies(a, b, electrical_forms(p), moments, method),
+                                     -1, 0)
+        magnetic = 0.5 * p.l_e * (moments.x_last[..., _I] ** 2 - moments.x_first[..., _I] ** 2)
+        return supply, copper, magnetic
+    copper_form = _sym(N_STATES + 1, (N_STATES, N_STATES, p.r_e / p.bl**2))[None]
+    copper = form_energies(a, b, copper_form, moments, method)[..., 0]
+    magnetic = 0.5 * p.l_e / p.bl**2 * (u_ends[..., 1] ** 2 - u_ends[..., 0] ** 2)
+    supply = copper + magnetic + mechanical_source
+    return supply, copper, magnetic
 
 
 @dataclass(frozen=True)
@@ -175,22 +216,12 @@ def electrical_ledger(traj: Trajectory, window: float = 0.25,
     p = traj.params
     mech = energy_ledger(traj, window, method)
     start = window_start(len(traj.t), window)
-    if traj.drive_mode == "voltage":
-        a, b = voltage_drive_matrices(p)
-        flows, magnetic = electrical_forms(p)
-        mom = moments_from_states(traj.x[start:], traj.u[start:], traj.dt)
-        supply, copper = form_energies(a, b, flows, mom, method)
-        ends = traj.x[[start, -1]]
-        mag = ends @ magnetic @ ends.T
-        return ElectricalLedger(float(supply), float(copper), float(mag[1, 1] - mag[0, 0]),
-                                mech, "voltage")
-    a, b = state_matrices(p)
-    copper_form = _sym(N_STATES + 1, (N_STATES, N_STATES, p.r_e / p.bl**2))[None]
+    a, b = (voltage_drive_matrices(p) if traj.drive_mode == "voltage" else state_matrices(p))
     mom = moments_from_states(traj.x[start:], traj.u[start:], traj.dt)
-    copper = float(form_energies(a, b, copper_form, mom, method)[0])
-    i_ends = traj.u[[start, -1]] / p.bl
-    mag = 0.5 * p.l_e * (i_ends[1] ** 2 - i_ends[0] ** 2)
-    return ElectricalLedger(copper + mag + mech.source, copper, float(mag), mech, "current")
+    supply, copper, magnetic = coil_energies(p, traj.drive_mode, a, b, mom, method,
+                                             traj.u[[start, -1]], mech.source)
+    return ElectricalLedger(float(supply), float(copper), float(magnetic), mech,
+                            traj.drive_mode)
 
 
 def motional_impedance(params: LRAParameters, frequency_hz, zeta=None, f_n=None):

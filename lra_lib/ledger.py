@@ -58,7 +58,7 @@ import numpy as np
 import scipy.linalg
 
 from .model import N_STATES, state_matrices
-from .moments import WindowMoments, moments_from_states
+from .moments import WindowMoments, interval_vectors, moments_from_states
 from .parameters import LRAParameters
 from .simulate import Trajectory
 
@@ -460,8 +460,7 @@ def interval_energies(traj: Trajectory) -> dict:
     """
     a, b, qf, _ = trajectory_forms(traj)
     weights = _interval_weights(a, b, qf, traj.dt)
-    u = traj.u
-    w = np.column_stack([traj.x[:-1], u[:-1], np.diff(u) / traj.dt])
+    w = interval_vectors(traj.x, traj.u, traj.dt)
     e = np.einsum("ki,fij,kj->fk", w, weights, w)
     out = {name: e[i] for i, name in enumerate(FLOWS)}
     out["source"] = out["lra_mass_input"] + out["case_input"]

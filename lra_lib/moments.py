@@ -28,7 +28,7 @@ import numpy as np
 
 from .simulate import advance, block_maps, block_starts, block_windows
 
-__all__ = ["WindowMoments", "moments_from_states", "window_moments"]
+__all__ = ["WindowMoments", "interval_vectors", "moments_from_states", "window_moments"]
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,8 @@ class WindowMoments:
         return np.sqrt(np.einsum("i,...ij,j->...", c, self.gram, c) / self.count)
 
 
-def _interval_vectors(x, u, dt):
+def interval_vectors(x, u, dt):
+    """``w_k = [x_k, u_k, (u_{k+1} - u_k)/h]`` of every sample interval, shape (..., M-1, n+2)."""
     return np.concatenate([x[..., :-1, :], u[..., :-1, None],
                            (np.diff(u, axis=-1) / dt)[..., None]], axis=-1)
 
@@ -93,7 +94,7 @@ def moments_from_states(x, u, dt: float) -> WindowMoments:
     """Moments of a formed window: states ``x`` (..., M, n), force ``u`` (..., M)."""
     x = np.asarray(x, dtype=float)
     u = np.broadcast_to(np.asarray(u, dtype=float), x.shape[:-1])
-    w = _interval_vectors(x, u, dt)
+    w = interval_vectors(x, u, dt)
     return WindowMoments(gram=np.swapaxes(w, -1, -2) @ w, total=w.sum(axis=-2),
                          count=w.shape[-2], x_first=x[..., 0, :], x_last=x[..., -1, :],
                          z_penultimate=w[..., -1, :-1], dt=float(dt))

@@ -199,7 +199,7 @@ def steady_state(params: LRAParameters, frequency_hz, force: float = 1.0,
     return steady_state_from_force(params, frequency_hz, float(force), zeta, f_n)
 
 
-def steady_state_from_force(params: LRAParameters, frequency_hz, force_phasor,
+def steady_state_from_force(params: LRAParameters, frequency_hz, force,
                             zeta=None, f_n=None) -> SteadyState:
     """Steady state for a complex force amplitude ``F`` (``f = Re(F e^{jwt})``).
 
@@ -210,7 +210,6 @@ def steady_state_from_force(params: LRAParameters, frequency_hz, force_phasor,
     h1, h2, h3 = unit_force_response(params, frequency_hz, zeta, f_n)
     w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
     _, b1 = _coefficients(params, zeta, f_n)
-    force = force_phasor
     x1, x2, x3 = force * h1, force * h2, force * h3
     v1, v2, v3 = 1j * w * x1, 1j * w * x2, 1j * w * x3
 

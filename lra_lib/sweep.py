@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .drives import make_drive, time_grid, DRIVES
-from .electrical import (DRIVE_MODES, electrical_forms, electrical_steady_state,
+from .electrical import (DRIVE_MODES, coil_energies, electrical_steady_state,
                          mechanical_forms, voltage_drive_matrices)
 from .ledger import (flow_forms, form_energies, ledger_from_moments, store_forms, window_start,
                      METHODS as LEDGER_METHODS)
@@ -317,27 +317,18 @@ def _system(p, drive_mode):
     return state_matrices(p) + (flow_forms(p), store_forms(p))
 
 
-def _electrical_columns(ps, drive_mode, a, b, mom, method, led, u_ends):
+def _electrical_columns(p, drive_mode, a, b, mom, method, led, u_ends):
     """Supply, copper loss and coil amplitudes of a batch (see lra_lib.electrical)."""
-    p0 = ps[0][0]
     n = a.shape[-1]
+    supply, copper, _ = coil_energies(p, drive_mode, a, b, mom, method, u_ends, led.source)
     if drive_mode == "voltage":
-        forms = np.array([[electrical_forms(p)[0] for p in row] for row in ps])
-        supply, copper = np.moveaxis(form_energies(a, b, forms, mom, method), -1, 0)
         current = np.sqrt(2) * mom.rms(_pick(n - 1, n))
         voltage = np.sqrt(2) * mom.rms(_pick(n, n))
     else:
-        r, l, bl = p0.r_e, p0.l_e, p0.bl
-        copper_form = np.zeros((1, n + 1, n + 1))
-        copper_form[0, n, n] = r / bl**2
-        copper = form_energies(a, b, copper_form, mom, method)[..., 0]
-        magnetic = 0.5 * l / bl**2 * (u_ends[..., 1] ** 2 - u_ends[..., 0] ** 2)
-        # the prescribed current fixes the voltage, so the supply is the sum
-        supply = copper + magnetic + led.source
-        current = np.sqrt(2) * mom.rms(_pick(n, n)) / bl
+        current = np.sqrt(2) * mom.rms(_pick(n, n)) / p.bl
         weights = np.zeros(n + 2)
-        weights[[1, 3]] = -bl, bl                    # back-EMF Bl (v2 - v1)
-        weights[n], weights[n + 1] = r / bl, l / bl  # R i + L di/dt
+        weights[[1, 3]] = -p.bl, p.bl                       # back-EMF Bl (v2 - v1)
+        weights[n], weights[n + 1] = p.r_e / p.bl, p.l_e / p.bl  # R i + L di/dt
         voltage = np.sqrt(2) * mom.rms(weights)
     return {"supply_energy_j": supply, "copper_loss_j": copper,
             "current_amplitude_a": current, "voltage_amplitude_v": voltage,
@@ -387,7 +378,7 @@ def _time_domain_columns(params, f_drive, f_n, z, t, start, drive, method, drive
             "x1_amplitude_m": amp["x1"], "x2_amplitude_m": amp["x2"],
             "x3_amplitude_m": amp["x3"], "x21_amplitude_m": amp["x21"],
         }
-        block.update(_electrical_columns(ps, drive_mode, a, b, mom, method, led,
+        block.update(_electrical_columns(params, drive_mode, a, b, mom, method, led,
                                          u[..., [start, -1]]))
         for name in names:
             cols[name][rows] = np.broadcast_to(block[name], cols[name][rows].shape)
