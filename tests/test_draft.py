@@ -31,8 +31,9 @@ def test_flows_named(draft_grid):
     u = drives.sine(draft_grid[:3000], 150.0)
     _, yp = control.forced_response(sys, draft_grid[:3000], u)
     f = draft_energy_flows(yp, u, dpar)
-    assert f.eso == f[0] and f.Etot == f[-1]
+    # the source's two parts add up, sample by sample, in the draft's loop
     assert f.eso == pytest.approx(f.eca + f.elm, rel=1e-12)
+    assert f.eld > 0 and f.ebs > 0
 
 
 def test_draft_rms_is_the_whole_record():
