@@ -1,6 +1,8 @@
 # The two commands a new user needs: `make book` and `make test`.
-# Both create .venv from python3, install the pinned requirements and the
-# package, then do their job.
+# Both create .venv from python3 (3.11 or newer, with venv), install the
+# pinned requirements and the package, then do their job. `make book` also
+# needs npm (MathJax, from the npm registry); `make pdf` and `make browser`
+# need Chromium (Debian's chromium and chromium-driver).
 
 PYTHON ?= python3
 VENV   := .venv
@@ -9,11 +11,13 @@ STAMP  := $(VENV)/.installed
 MATHJAX_VERSION := 3.2.2
 MATHJAX := $(VENV)/mathjax/node_modules/mathjax/es5/tex-mml-chtml.js
 
-.PHONY: venv test book browser chromium lab bench nbref clean
+.PHONY: venv test book pdf browser chromium lab bench nbref clean
 
 venv: $(STAMP)
 
 $(STAMP): requirements.txt pyproject.toml
+	@command -v $(PYTHON) >/dev/null || { echo "needs $(PYTHON) (Python 3.11 or newer): on Debian, apt-get install python3 python3-venv" >&2; exit 1; }
+	@$(PYTHON) -c 'import sys, venv; sys.exit(sys.version_info < (3, 11))' 2>/dev/null || { echo "needs Python 3.11 or newer with the venv module (found: $$($(PYTHON) --version 2>&1)); on Debian, apt-get install python3-venv" >&2; exit 1; }
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check -q -r requirements.txt
 	$(BIN)/python -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e .
@@ -44,20 +48,34 @@ book: export LRA_SET = $(value SET)
 book: $(STAMP) $(MATHJAX)
 	$(BIN)/python -m lra_lib.study build
 
-# Debian's Chromium and its driver, for the browser test of the built report.
+# Debian's Chromium and its driver, for the PDF and the browser test: installed
+# with apt when missing and this is root; otherwise a message saying what to install.
 chromium:
 	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver)
+	  { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; } || \
+	  { echo "needs Chromium and its driver: on Debian, sudo apt-get install chromium chromium-driver" >&2; exit 1; }
+
+# The whole book as one PDF, _build/lra-book.pdf: every page printed by
+# headless Chromium, offline (the book is built first if it is not).
+pdf: $(STAMP) chromium
+	@test -f _build/html/index.html || $(MAKE) book
+	$(BIN)/python -m lra_lib.study pdf
 
 # Every page of the built report in headless Chromium (after `make book`).
 browser: $(STAMP) chromium
 	LRA_REQUIRE_BROWSER=1 $(BIN)/python -m pytest tests/test_report_browser.py
 
 # The live explorer in JupyterLab, bound to localhost.
+LAB_PORT ?= 8888
 lab: $(STAMP)
 	$(BIN)/jupytext --to ipynb --update explorer/lra_explorer.md -o explorer/lra_explorer.ipynb 2>/dev/null || \
 	  $(BIN)/jupytext --to ipynb explorer/lra_explorer.md -o explorer/lra_explorer.ipynb
-	$(BIN)/jupyter lab --ip=127.0.0.1 --no-browser $(if $(filter 0,$(shell id -u)),--allow-root) explorer/lra_explorer.ipynb
+	@token=$$($(BIN)/python -c "import secrets; print(secrets.token_hex(16))"); \
+	echo ""; echo "The explorer: http://127.0.0.1:$(LAB_PORT)/lab/tree/explorer/lra_explorer.ipynb?token=$$token"; echo ""; \
+	$(BIN)/jupyter lab --ip=127.0.0.1 --port=$(LAB_PORT) --ServerApp.port_retries=0 --no-browser \
+	  $(if $(filter 0,$(shell id -u)),--allow-root) --IdentityProvider.token=$$token \
+	  --ServerApp.default_url=/lab/tree/explorer/lra_explorer.ipynb explorer/lra_explorer.ipynb
 
 bench: $(STAMP)
 	$(BIN)/lra bench

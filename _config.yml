@@ -35,8 +35,20 @@ launch_buttons:
 sphinx:
   local_extensions:
     dedupe_assets: book/_ext
+    stamp: book/_ext
+    authoryear: book/_ext
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
   config:
     nitpicky: true
+    # the API reference's type names (ndarray, LinearSystem, ...) are not
+    # cross-referenced: without the network there is no intersphinx
+    nitpick_ignore_regex: [["py:class", ".*"], ["py:obj", ".*"], ["py:data", ".*"], ["py:func", ".*"], ["py:mod", ".*"], ["py:meth", ".*"], ["py:attr", ".*"], ["py:exc", ".*"]]
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    napoleon_numpy_docstring: true
+    napoleon_google_docstring: false
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     nb_render_markdown_format: myst
@@ -44,6 +56,7 @@ sphinx:
     math_numfig: true
     math_eqref_format: "({number})"
     bibtex_reference_style: author_year
+    bibtex_default_style: authoryear
     html_show_copyright: false
     html_context:
       default_mode: light

@@ -12,4 +12,6 @@ chapters:
   - file: book/explorer
   - file: notebooks/conclusions
   - file: notebooks/errata
+  - file: book/symbols
+  - file: book/api
   - file: book/references

@@ -29,4 +29,4 @@ __all__ = ["LRAParameters", "ParameterBatch", "Body", "Spring", "Damper", "Actua
            "energy_ledger", "SteadyState", "steady_state", "modes",
            "closed_forms", "drives", "haptics", "ledger", "metrics", "model", "moments",
            "network", "networks", "perception", "simulate", "steady", "sweep", "system"]
-__version__ = "0.2.0"
+__version__ = "0.3.0"

@@ -320,22 +320,22 @@ def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D) -> 
     for f, least in sorted(datasheet.acceleration_min_grms.items()):
         a = rated.acceleration_grms if f == datasheet.f0 else \
             jig_report(params, datasheet.voltage_rms, f).acceleration_grms
-        rows.append(dict(line=f"acceleration at {f:g} Hz", datasheet=f">= {least:g}",
+        rows.append(dict(line=f"acceleration at {f:g} Hz", datasheet=f"≥ {least:g}",
                          model=a, unit="G rms", met=a >= least))
     rows.append(dict(line=f"current at {datasheet.f0:g} Hz",
-                     datasheet=f"<= {1e3 * datasheet.current_max_rms:g}",
+                     datasheet=f"≤ {1e3 * datasheet.current_max_rms:g}",
                      model=1e3 * rated.current_arms, unit="mA rms",
                      met=rated.current_arms <= datasheet.current_max_rms))
-    rows.append(dict(line="rise to 50 %", datasheet=f"<= {1e3 * datasheet.rise_max:g}",
+    rows.append(dict(line="rise to 50 %", datasheet=f"≤ {1e3 * datasheet.rise_max:g}",
                      model=1e3 * rated.rise_time, unit="ms",
                      met=rated.rise_time <= datasheet.rise_max))
-    rows.append(dict(line="fall to 10 %", datasheet=f"<= {1e3 * datasheet.fall_max:g}",
+    rows.append(dict(line="fall to 10 %", datasheet=f"≤ {1e3 * datasheet.fall_max:g}",
                      model=1e3 * rated.fall_time, unit="ms",
                      met=rated.fall_time <= datasheet.fall_max))
-    rows.append(dict(line="resonant frequency", datasheet=f"{datasheet.f0:g} +- 5",
+    rows.append(dict(line="resonant frequency", datasheet=f"{datasheet.f0:g} ± 5",
                      model=rated.mode_hz, unit="Hz", met=abs(rated.mode_hz - datasheet.f0) <= 5))
     rows.append(dict(line="stroke (peak) within the housing",
-                     datasheet=f"<= {1e3 * params.stroke_limit:g} (assumed)",
+                     datasheet=f"≤ {1e3 * params.stroke_limit:g} (assumed)",
                      model=1e3 * rated.stroke_peak, unit="mm",
                      met=rated.stroke_peak <= params.stroke_limit))
     return rows

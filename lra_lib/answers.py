@@ -9,7 +9,7 @@ at: a "best" or "at most" without its band is not a result.
 >>> from lra_lib.answers import key_numbers
 >>> numbers = key_numbers()                       # the draft's parameters
 >>> numbers["f_mode"].text
-'151.67 Hz'
+'151.67\xa0Hz'
 >>> round(numbers["ee_resonant"].value, 5)        # a share, not a percentage
 0.00125
 """
@@ -19,16 +19,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import optimize
 
 from . import closed_forms, metrics, model, networks
 from .actuators import actuator
-from .haptics import haptic_event
+from .formatting import sci
+from .haptics import haptic_event, haptic_events
 from .network import Spring
 from .parameters import LRAParameters
 from .perception import threshold_displacement
 from .steady import steady_state
 
-__all__ = ["Number", "key_numbers", "ZETA_RESONANT", "ZETA_DAMPED", "CLICK_BAND"]
+__all__ = ["Number", "key_numbers", "summary_curves", "ZETA_RESONANT", "ZETA_DAMPED",
+           "CLICK_BAND", "SUMMARY_ZETAS"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
 ZETA_RESONANT, ZETA_DAMPED = 0.01, 1.0
@@ -70,8 +73,11 @@ class Number:
     def text(self) -> str:
         """The printed value with its unit, e.g. ``'0.125 %'``."""
         unit = self.shown if self.shown or self.scale != 1.0 else self.unit
-        value = format(self.value * self.scale, self.digits)
-        return f"{value} {unit}".strip() if unit not in ("", "-") else value
+        if self.digits.endswith("e"):       # powers of ten for people, not e-notation
+            value = sci(self.value * self.scale, int(self.digits.strip(".e") or 0) + 1)
+        else:
+            value = format(self.value * self.scale, self.digits).replace("-", "−")
+        return f"{value}\u00a0{unit}" if unit not in ("", "-") else value
 
 
 def _draft(p, drive="force"):
@@ -142,9 +148,15 @@ def _supply_numbers(p, f_mode):
     def cost(st):
         return float(st["supply"] / st.amplitude("x_skin") ** 2)
 
+    resonant_v = _draft(p.replace(zeta=ZETA_RESONANT), "voltage")
     f_scan = f_mode * np.linspace(0.9, 1.1, 401)
-    eta_scan = metrics.supply_to_skin_efficiency(
-        steady_state(_draft(p.replace(zeta=ZETA_RESONANT), "voltage"), f_scan))
+    eta_scan = metrics.supply_to_skin_efficiency(steady_state(resonant_v, f_scan))
+    # the peak itself, refined between the scan's neighbours of its largest point
+    k = int(np.clip(np.argmax(eta_scan), 1, f_scan.size - 2))
+    f_peak = optimize.minimize_scalar(
+        lambda f: -float(metrics.supply_to_skin_efficiency(steady_state(resonant_v, f))),
+        bounds=(f_scan[k - 1], f_scan[k + 1]), method="bounded",
+        options={"xatol": 1e-9 * f_mode}).x
     detuned = {}
     for name in ("draft", "g1040003d"):
         q = actuator(name, p)
@@ -156,9 +168,9 @@ def _supply_numbers(p, f_mode):
         "eta_resonant": Number(float(metrics.supply_to_skin_efficiency(res_v)), "-",
                                f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, voltage "
                                "drive", "battery_view", 100.0, "%", ".3f"),
-        "eta_peak_offset": Number(float(f_scan[np.argmax(eta_scan)] / f_mode - 1), "-",
+        "eta_peak_offset": Number(float(f_peak / f_mode - 1), "-",
                                   "where the supply-to-skin efficiency peaks, relative to the "
-                                  "mode", "battery_view", 100.0, "%", ".2f"),
+                                  "mode", "battery_view", 100.0, "%", ".1e"),
         "same_frequency_ratio": Number(cost(damp_v) / cost(res_v), "-",
                                        f"supply power for the same skin displacement at the "
                                        f"mode, ζ = {ZETA_DAMPED:g} over ζ = {ZETA_RESONANT:g}",
@@ -253,4 +265,40 @@ def key_numbers(params: LRAParameters | None = None) -> dict[str, Number]:
     out.update(_click_numbers(p, f_mode))
     out.update(_real_numbers(p))
     out.update(_hand_numbers(p))
+    return out
+
+
+#: The damping ratios of the summary figure: resonant, intermediate, not resonant. [-]
+SUMMARY_ZETAS = (0.01, 0.1, 1.0)
+
+
+def summary_curves(params: LRAParameters | None = None, zetas=SUMMARY_ZETAS,
+                   band=(75.0, 300.0), condition: str = "grasp") -> dict:
+    """The study's answer as curves against the drive frequency.
+
+    For each damping ratio: ee (force drive) and the supply-to-skin
+    efficiency (voltage drive) in the steady state, and the supply energy of
+    a just-perceptible 4-cycle click (voltage drive, ``condition``
+    threshold, scaled by its vibration envelope), over ``band`` [Hz].
+
+    Returns
+    -------
+    dict
+        ``frequency`` [Hz] and ``click_frequency`` [Hz]; ``ee``,
+        ``supply_to_skin_efficiency`` [-] and ``click_energy`` [J], each a
+        dict zeta -> array; ``mode_hz``, the LRA's mode [Hz].
+    """
+    p = LRAParameters() if params is None else params
+    f = np.geomspace(band[0], band[1], 600)
+    fc = np.geomspace(band[0], band[1], 41)
+    out = {"frequency": f, "click_frequency": fc, "mode_hz": _mode(p), "zetas": tuple(zetas),
+           "ee": {}, "supply_to_skin_efficiency": {}, "click_energy": {}}
+    for z in zetas:
+        q = p.replace(zeta=z)
+        out["ee"][z] = metrics.ee(steady_state(_draft(q), f))
+        out["supply_to_skin_efficiency"][z] = metrics.supply_to_skin_efficiency(
+            steady_state(_draft(q, "voltage"), f))
+        system = networks.draft(q.batch(f_n=np.full(fc.size, q.f_n)), "voltage").system()
+        events = haptic_events(system, fc)
+        out["click_energy"][z] = events.scaled_to_envelope(threshold_displacement(fc, condition))
     return out

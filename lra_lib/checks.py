@@ -163,7 +163,7 @@ def check_contractive(phi, system, dt) -> None:
 def check_closure(closure, what: str = "the energy ledger") -> None:
     """Warn, or refuse, where a ledger does not close to its tolerance.
 
-    ``closure`` is |residual| over the energy the ledger moves
+    ``closure`` is the residual's magnitude over the energy the ledger moves
     (:attr:`lra_lib.ledger.EnergyLedger.closure`); an array is judged by its
     worst element.
 

@@ -44,6 +44,7 @@ from . import metrics
 from .actuators import ACTUATORS, actuator
 from .checks import AccuracyWarning
 from .drives import DRIVES, make_drive, time_grid
+from .formatting import eng, percent, sci
 from .haptics import EVENT_KINDS, haptic_event
 from .io import DATASET_FORMATS, atomic_write, check_writable, load_dataset, save_dataset, suffixed
 from .ledger import METHODS, energy_ledger
@@ -152,13 +153,19 @@ def _drive(args):
 def _add_frequency(parser):
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--ratio", type=_positive,
-                       help="drive frequency as a multiple of f_n (default 1)")
+                       help="drive frequency as a multiple of the LRA's own f_n, the housing "
+                            "held fixed (default 1: at f_n, not at the coupled mode)")
     group.add_argument("--frequency", type=_positive, help="drive frequency [Hz]")
+    group.add_argument("--at-mode", action="store_true",
+                       help="drive at the LRA's mode in the coupled system (of the network "
+                            "with its force drive), as the book's numbers are")
 
 
 def _frequency(args, params):
     if args.frequency is not None:
         return args.frequency
+    if getattr(args, "at_mode", False):
+        return modes(build(args.network, params, "force").system()).lra_frequency_hz
     return (1.0 if args.ratio is None else args.ratio) * params.f_n
 
 
@@ -571,29 +578,83 @@ _COMMANDS = {"modes": _cmd_modes, "steady": _cmd_steady, "simulate": _cmd_simula
              "jig": _cmd_jig, "sensitivity": _cmd_sensitivity}
 
 
+#: JSON key suffix -> unit, for the human output.
+_SUFFIX_UNITS = {"_w": "W", "_j": "J", "_m": "m", "_m_s": "m/s", "_m_s2": "m/s²", "_n": "N",
+                 "_a": "A", "_v": "V", "_hz": "Hz", "_s": "s", "_kg": "kg", "_rad": "rad",
+                 "_arms": "A rms", "_grms": "G rms", "_m_per_n": "m/N",
+                 "_m_s_per_n": "m/(s N)", "_bytes": "B", "_percent": "%",
+                 "seconds": "s"}
+#: Keys that are shares of one energy in another: printed in percent.
+_SHARE_KEYS = ("ee", "supply_to_skin_efficiency", "supply_to_mechanical_efficiency")
+
+
+def _human(key, value):
+    """A key and its value as a person reads them: the unit scaled (mm, µW, %)."""
+    if isinstance(value, bool) or value is None:
+        return key, "yes" if value is True else ("no" if value is False else "—")
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if key in _SHARE_KEYS:
+            return key, percent(value)
+        for suffix in sorted(_SUFFIX_UNITS, key=len, reverse=True):
+            if key.endswith(suffix):
+                unit = _SUFFIX_UNITS[suffix]
+                name = key[: -len(suffix)].rstrip("_") or key
+                if unit == "%":
+                    return name, f"{value:.4g}\u00a0%"
+                if unit == "A rms":
+                    return name, eng(value, "A", 4) + " rms"
+                if " " in unit.partition("/")[0] or unit in ("rad", "B"):
+                    return name, f"{value:.4g}\u00a0{unit}"
+                return name, eng(value, unit, 5 if unit == "Hz" else 4)
+        return key, sci(value, 3) if isinstance(value, float) else str(value)
+    return key, str(value)
+
+
+def _table(rows):
+    """Aligned columns of (label, text) rows."""
+    width = max((len(a) for a, _ in rows), default=0)
+    return [f"{a.ljust(width)}  {b}" for a, b in rows]
+
+
 def _print_human(result, indent=""):
+    scalars = []
+
+    def flush():
+        for line in _table(scalars):
+            print(indent + line)
+        scalars.clear()
+
     for key, value in result.items():
         if isinstance(value, list) and value and isinstance(value[0], dict):
+            flush()
             print(f"{indent}{key}:")
-            for item in value:
-                print(indent + "  - " + ", ".join(
-                    f"{k}={_fmt(v)}" for k, v in item.items()))
-        elif isinstance(value, dict) and value and all(
-                not isinstance(v, (dict, list)) for v in value.values()) and len(value) <= 6:
-            print(f"{indent}{key}: " + ", ".join(f"{k}={_fmt(v)}" for k, v in value.items()))
+            columns = list(value[0])
+            cells = [[_human(c, item.get(c))[1] for c in columns] for item in value]
+            heads = [_human(c, 0.0)[0] for c in columns]
+            widths = [max(len(h), *(len(r[k]) for r in cells)) for k, h in enumerate(heads)]
+            print(indent + "  " + "  ".join(h.ljust(w) for h, w in zip(heads, widths)))
+            for r in cells:
+                print(indent + "  " + "  ".join(c.ljust(w) for c, w in zip(r, widths)))
+        elif key == "params" and isinstance(value, dict):
+            flush()
+            print(f"{indent}{key}:")
+            rows = []
+            for name, v in value.items():
+                unit = LRAParameters.describe(name)["unit"] if name in \
+                    LRAParameters.field_names() else ""
+                unit = {"-": "", "ohm": "Ω"}.get(unit, unit)
+                rows.append((name, f"{v:g}\u00a0{unit}".rstrip("\u00a0")))
+            for line in _table(rows):
+                print(indent + "  " + line)
         elif isinstance(value, dict) and value:
+            flush()
             print(f"{indent}{key}:")
             _print_human(value, indent + "  ")
+        elif isinstance(value, list):
+            scalars.append((key, ", ".join(_human(key, v)[1] for v in value)))
         else:
-            print(f"{indent}{key}: {_fmt(value)}")
-
-
-def _fmt(value):
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    if isinstance(value, list) and all(isinstance(v, float) for v in value):
-        return "[" + ", ".join(f"{v:.6g}" for v in value) + "]"
-    return str(value)
+            scalars.append(_human(key, value))
+    flush()
 
 
 def _error(message) -> int:

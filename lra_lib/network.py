@@ -23,19 +23,19 @@ with :math:`g` = −1 at the moving mass and +1 at the housing, as a first-order
 system with states ``[x_b, v_b for each body b in order] (+ i)``, and every
 energy flow and store as a named quadratic form:
 
-=======================  =============================================  ======
-flow or store            power or energy                                 kind
-=======================  =============================================  ======
-``source``               actuator's work :math:`f\,(v_h - v_m)`          flow
-``source_to_<body>``     its part into the moving mass or the housing    flow
-``<damper>``             the damper's dissipation :math:`c\,\Delta v^2`  flow
-``<connection>``         power from a body into the listed elements      flow
-``supply``               the supply's power :math:`V i` (coil)           flow
-``copper_loss``          :math:`R_e i^2` (coil)                          flow
-``kinetic_<body>``       :math:`\tfrac12 m v^2`                          store
-``potential_<spring>``   :math:`\tfrac12 k\,\Delta x^2`                  store
-``magnetic``             :math:`\tfrac12 L_e i^2` (coil)                 store
-=======================  =============================================  ======
+=======================  ================================================  ======
+flow or store            power or energy                                   kind
+=======================  ================================================  ======
+``source``               actuator's work :math:`f\,(v_h - v_m)`            flow
+``source_to_<body>``     its part into the moving mass or the housing      flow
+``<damper>``             the damper's dissipation :math:`c\,\Delta v^2`    flow
+``<connection>``         power from a body into the listed elements        flow
+``supply``               the supply's power :math:`V i` (coil)             flow
+``copper_loss``          :math:`R_e i^2` (coil)                            flow
+``kinetic_<body>``       :math:`\tfrac12 m v^2`                            store
+``potential_<spring>``   :math:`\tfrac12 k\,\Delta x^2`                    store
+``magnetic``             :math:`\tfrac12 L_e i^2` (coil)                   store
+=======================  ================================================  ======
 
 The balance is declared here once: the source is ``supply`` with a coil,
 ``source`` without one; the losses are every damper (and ``copper_loss``).

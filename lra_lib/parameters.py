@@ -142,10 +142,6 @@ class LRAParameters(_Derived):
         ``adapter`` and ``kelvin_voigt_adapter``): its mass [kg], and its
         spring [N/m] and damper [N s/m] to the case.
 
-    Each field's ``metadata`` holds its unit, group, description and source
-    (:meth:`describe`). The coil's values matter only for a current or
-    voltage drive; the hand's and the jig's only for their networks.
-
     Raises
     ------
     ValueError
@@ -153,6 +149,12 @@ class LRAParameters(_Derived):
         infinite, a mass, stiffness or frequency is not positive, a damping
         is negative, or ``n_contact`` is not an integer >= 1. The message
         names the parameter and its value.
+
+    Notes
+    -----
+    Each field's ``metadata`` holds its unit, group, description and source
+    (:meth:`describe`). The coil's values matter only for a current or
+    voltage drive; the hand's and the jig's only for their networks.
 
     Examples
     --------

@@ -11,26 +11,75 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LogNorm, TwoSlopeNorm
 
-__all__ = ["HEATMAP_QUANTITIES", "plot_heatmap", "plot_sweep", "select", "draw_network"]
+from .formatting import prefixed
 
-#: Quantities of the draft's Figures 2-6 (and eo), with a label and scale.
-#: name -> (colour-bar label, logarithmic colour scale)
+__all__ = ["HEATMAP_QUANTITIES", "SHARES", "book_style", "plot_heatmap", "plot_sweep",
+           "select", "draw_network"]
+
+#: Quantities of the draft's Figures 2-6 (and eo): name -> (label, unit, log colour
+#: scale). Shares (unit ``%``) are drawn as percentages; other units take an SI
+#: prefix fitted to the values (µJ, mm).
 HEATMAP_QUANTITIES = {
-    "leak_percent": ("draft's energy leak (E_so - E_B1 - E_B3)/E_so [%]", False),
-    "relative_residual": ("|ledger residual| / E_so [-]", True),
-    "source_energy": ("actuator energy output E_so [J]", True),
-    "skin_damper_energy": ("energy dissipated in the skin E_B3 [J]", True),
-    "skin_input_energy": ("energy into the skin E_sk [J]", True),
-    "lra_damper_energy": ("energy dissipated in the LRA damper E_B1 [J]", True),
-    "ee": ("energy efficiency ee = E_B3 / E_so [-]", True),
-    "eo_displacement": ("eo: skin displacement per force [m/N]", True),
-    "eo_velocity": ("eo: skin velocity per force [m/(s N)]", True),
-    "gain": ("gain: skin / LRA-mass displacement [-]", False),
-    "x_lra_amplitude": ("LRA-mass displacement amplitude [m]", True),
-    "x_skin_amplitude": ("skin displacement amplitude [m]", True),
-    "stroke_amplitude": ("LRA stroke amplitude |x1 - x2| [m]", True),
-    "peak_stroke": ("LRA peak stroke |x1 - x2| [m]", True),
+    "leak_percent": ("draft's energy leak (E_so - E_B1 - E_B3)/E_so", "%", False),
+    "relative_residual": ("|ledger residual| / E_so", "-", True),
+    "source_energy": ("actuator energy output E_so", "J", True),
+    "skin_damper_energy": ("energy dissipated in the skin E_B3", "J", True),
+    "skin_input_energy": ("energy into the skin E_sk", "J", True),
+    "lra_damper_energy": ("energy dissipated in the LRA damper E_B1", "J", True),
+    "ee": ("energy efficiency ee = E_B3 / E_so", "%", True),
+    "supply_to_skin_efficiency": ("supply to skin E_B3 / E_supply", "%", True),
+    "supply_to_mechanical_efficiency": ("supply to work E_so / E_supply", "%", True),
+    "eo_displacement": ("eo: skin displacement per force", "m/N", True),
+    "eo_velocity": ("eo: skin velocity per force", "m/(s N)", True),
+    "gain": ("gain: skin / LRA-mass displacement", "-", False),
+    "x_lra_amplitude": ("LRA-mass displacement amplitude", "m", True),
+    "x_skin_amplitude": ("skin displacement amplitude", "m", True),
+    "stroke_amplitude": ("LRA stroke amplitude |x1 - x2|", "m", True),
+    "peak_stroke": ("LRA peak stroke |x1 - x2|", "m", True),
 }
+#: Variables that are shares of one energy in another, drawn in percent.
+SHARES = ("ee", "supply_to_skin_efficiency", "supply_to_mechanical_efficiency")
+
+
+def _display(da, quantity):
+    """(values, colour-bar label, log scale) of a variable as a reader reads it."""
+    label, unit, log = HEATMAP_QUANTITIES.get(
+        quantity, (da.attrs.get("long_name", quantity), da.attrs.get("units", "-"), False))
+    values = np.asarray(da.values, dtype=float)
+    if quantity in SHARES or unit == "%":
+        scale, shown = (100.0 if quantity in SHARES else 1.0), "%"
+    else:
+        # cells read best from 1 up, with at most four integer digits
+        scale, shown = prefixed(values, unit, "cells")
+    return values * scale, f"{label} [{shown}]", log
+
+
+def _cell_text(value):
+    """2 to 3 significant figures, never e-notation."""
+    if not np.isfinite(value):
+        return ""
+    a = abs(value)
+    if a >= 100:
+        return f"{value:.0f}"
+    if a >= 0.1 or a == 0:
+        return f"{value:.3g}"
+    return f"{value:.2g}" if a >= 1e-3 else "<0.001"
+
+
+def book_style() -> None:
+    """The book's figure style: colour-blind safe, gridded, drawn as SVG in notebooks.
+
+    Vector figures stay sharp at whatever width the page shows them.
+    """
+    plt.style.use("tableau-colorblind10")
+    plt.rcParams.update({"figure.dpi": 110, "axes.grid": True, "grid.alpha": 0.3,
+                         "font.size": 10, "axes.titlesize": 10, "legend.fontsize": 8,
+                         "svg.fonttype": "path"})
+    try:
+        from matplotlib_inline.backend_inline import set_matplotlib_formats
+    except ImportError:                      # outside IPython
+        return
+    set_matplotlib_formats("svg")
 
 
 def _geometric(values) -> bool:
@@ -108,14 +157,13 @@ def plot_heatmap(ds, quantity: str, x: str = "ratio", y: str = "zeta", ax=None,
     if len(da.dims) != 2:
         raise ValueError(f"{quantity} has dimensions {', '.join(da.dims)}: select all but "
                          f"{x} and {y}")
-    label, default_log = HEATMAP_QUANTITIES.get(quantity, (_label(da), False))
-    values = da.transpose(x, y).values.astype(float)
+    values, label, default_log = _display(da.transpose(x, y), quantity)
     xs, ys = ds[x].values, ds[y].values
     log = default_log if log is None else log
     if log and not np.all(values > 0):
         log = False
     if ax is None:
-        _, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
+        _, ax = plt.subplots(figsize=(6.4, 4.6), layout="constrained")
     signed = np.nanmin(values) < 0 < np.nanmax(values)
     if log:
         norm = LogNorm(vmin=np.nanmin(values), vmax=np.nanmax(values))
@@ -135,18 +183,30 @@ def plot_heatmap(ds, quantity: str, x: str = "ratio", y: str = "zeta", ax=None,
     xt = xs if xs.size <= 12 else (np.geomspace if xlog else np.linspace)(xs[0], xs[-1], 5)
     ax.set_xticks(xt, [f"{v:.3g}" for v in xt], minor=False)
     ax.set_xticks([], minor=True)
+    if ys.size <= 12:                      # every row labelled
+        ax.set_yticks(ys, [f"{v:.3g}" for v in ys], minor=False)
+        ax.set_yticks([], minor=True)
+    if xs.size > 8:
+        ax.tick_params(axis="x", labelsize=8)
     ax.set_xlabel(_label(ds[x]))
     ax.set_ylabel(_label(ds[y]).replace("LRA damping ratio", "LRA damping ratio ζ"))
     cbar = ax.figure.colorbar(mesh, ax=ax)
     cbar.set_label(label)
     annotate = (xs.size <= 12 and ys.size <= 12) if annotate is None else annotate
     if annotate:
-        rgba = mesh.to_rgba(values)
-        for i, xv in enumerate(xs):
-            for j, yv in enumerate(ys):
-                lum = 0.299 * rgba[i, j, 0] + 0.587 * rgba[i, j, 1] + 0.114 * rgba[i, j, 2]
-                ax.text(xv, yv, f"{values[i, j]:.3g}", ha="center", va="center",
-                        fontsize=7, color="black" if lum > 0.5 else "white")
+        texts = [[_cell_text(values[i, j]) for j in range(ys.size)] for i in range(xs.size)]
+        ax.figure.canvas.draw()              # the axes' size, to fit the labels to the cells
+        box = ax.get_window_extent()
+        cell_pt = box.width / xs.size * 72 / ax.figure.dpi
+        widest = max(len(t) for row in texts for t in row) or 1
+        size = min(8.0, cell_pt / (0.62 * widest))
+        if size >= 5.0:
+            rgba = mesh.to_rgba(values)
+            for i, xv in enumerate(xs):
+                for j, yv in enumerate(ys):
+                    lum = 0.299 * rgba[i, j, 0] + 0.587 * rgba[i, j, 1] + 0.114 * rgba[i, j, 2]
+                    ax.text(xv, yv, texts[i][j], ha="center", va="center", fontsize=size,
+                            color="black" if lum > 0.5 else "white")
     attrs = ds.attrs
     if "waveform" in attrs:
         ax.set_title(f"{attrs.get('waveform', '')} drive, {attrs.get('method', '')} method",
@@ -238,21 +298,21 @@ def plot_sweep(ds, quantity: str, x: str | None = None, y: str | None = None,
         return ax
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
-    label = HEATMAP_QUANTITIES.get(quantity, (_label(da), False))[0]
+    values, label, _ = _display(da, quantity)
     if left == ["sample"]:
         xd = x or next((c for c in ds.coords if ds[c].dims == ("sample",) and c != "sample"),
                        "sample")
-        ax.plot(ds[xd].values, da.values, "o", ms=3, alpha=0.6)
+        ax.plot(ds[xd].values, values, "o", ms=3, alpha=0.6)
     else:
         xd = x or left[0]
-        ax.plot(ds[xd].values, da.values, "-o", ms=3)
+        ax.plot(ds[xd].values, values, "-o", ms=3)
     xs = ds[xd].values
     if xs.dtype.kind in "fiu":
         spread = left == ["sample"] and np.all(xs > 0) and xs.max() / xs.min() >= 10
         if spread or _geometric(np.unique(xs)):
             ax.set_xscale("log")
-    values = da.values[np.isfinite(da.values)] if da.dtype.kind == "f" else da.values
-    if values.size and np.all(values > 0) and values.max() / values.min() > 30:
+    shown = values[np.isfinite(values)]
+    if shown.size and np.all(shown > 0) and shown.max() / shown.min() > 30:
         ax.set_yscale("log")
     ax.set_xlabel(_label(ds[xd]))
     ax.set_ylabel(label)
@@ -366,3 +426,39 @@ def _vertical(ax, x, y0, y1, label, spring=True):
         ax.plot([x - 0.07, x + 0.07], [mid + 0.05, mid + 0.05], "k", lw=2)
         ax.plot([x, x], [mid - 0.1, y1], "k", lw=1.0)
     ax.text(x + 0.12, (y0 + y1) / 2, label, ha="left", va="center", fontsize=7)
+
+
+def plot_summary(curves: dict, axes=None):
+    """The study's answer in three panels against the drive frequency.
+
+    ee, the supply-to-skin efficiency (both in percent) and the energy of a
+    just-perceptible click, for each damping ratio of ``curves``
+    (:func:`lra_lib.answers.summary_curves`), the LRA's mode marked.
+
+    Returns
+    -------
+    ndarray of matplotlib.axes.Axes
+    """
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(8.4, 3.1), layout="constrained", sharex=True)
+    colours = ("#1b4f8a", "#d48a00", "#5a9e6f", "#6a6a6a")
+    styles = ("-", "--", "-.", ":")
+    f, fc = curves["frequency"], curves["click_frequency"]
+    for k, z in enumerate(curves["zetas"]):
+        kw = dict(color=colours[k % 4], ls=styles[k % 4], label=f"ζ = {z:g}")
+        axes[0].loglog(f, 100 * curves["ee"][z], **kw)
+        axes[1].loglog(f, 100 * curves["supply_to_skin_efficiency"][z], **kw)
+        axes[2].loglog(fc, 1e6 * curves["click_energy"][z], marker="o", ms=2.5, **kw)
+    titles = ("the actuator's work to the skin, ee", "the supply's energy to the skin",
+              "a just-perceptible click")
+    labels = ("ee [%]", "supply to skin [%]", "supply energy per click [µJ]")
+    ticks = [t for t in (75, 100, 150, 200, 300) if f[0] <= t <= f[-1]]
+    for ax, title, label in zip(axes, titles, labels):
+        ax.axvline(curves["mode_hz"], color="0.35", lw=0.8, ls=(0, (1, 2)))
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(label)
+        ax.set_xlabel("drive frequency [Hz]")
+        ax.set_xticks(ticks, [str(t) for t in ticks])
+        ax.set_xticks([], minor=True)
+    axes[0].legend(fontsize=8)
+    return axes

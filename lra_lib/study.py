@@ -27,7 +27,8 @@ from pathlib import Path
 from .parameters import LRAParameters
 
 __all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "banner", "show_banner",
-           "check_findings", "build_book", "main"]
+           "table_markdown", "show_table", "show_lines", "check_findings", "build_book",
+           "book_pages", "build_pdf", "main"]
 
 #: Environment variable holding the overrides, ``NAME=VALUE`` separated by
 #: spaces or commas.
@@ -83,6 +84,40 @@ def show_banner(params: LRAParameters | None = None) -> None:
     if text:
         from IPython.display import Markdown, display
         display(Markdown(text))
+
+
+def table_markdown(header, rows, caption: str, name: str) -> str:
+    """A Markdown table with a numbered caption (MyST's ``table`` directive).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column titles.
+    rows : sequence of sequences
+        The cells, already formatted.
+    caption : str
+        The caption, after "Table N".
+    name : str
+        The label, for ``{numref}`` references.
+    """
+    lines = [f":::{{table}} {caption}", f":name: {name}", "",
+             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    lines.append(":::")
+    return "\n".join(lines)
+
+
+def show_table(header, rows, caption: str, name: str) -> None:
+    """Display :func:`table_markdown` in a notebook."""
+    from IPython.display import Markdown, display
+    display(Markdown(table_markdown(header, rows, caption, name)))
+
+
+def show_lines(lines, caption: str, name: str) -> None:
+    """Display a Markdown table given as lines (header, rule, rows) with a numbered caption."""
+    from IPython.display import Markdown, display
+    display(Markdown("\n".join([f":::{{table}} {caption}", f":name: {name}", "", *lines,
+                                 ":::"])))
 
 
 def check_findings(chapter: str, findings) -> None:
@@ -175,11 +210,82 @@ def build_book(root: Path | None = None) -> int:
     return status
 
 
+def book_pages(root: Path) -> list[str]:
+    """The book's pages in reading order, from ``_toc.yml`` (root first)."""
+    import yaml
+
+    toc = yaml.safe_load((root / "_toc.yml").read_text())
+    pages = [toc["root"]]
+    for entry in toc.get("chapters", []):
+        pages.append(entry["file"])
+    return [p[:-3] if p.endswith((".md", ".ipynb")) else p for p in pages]
+
+
+def build_pdf(root: Path | None = None) -> int:
+    """The built report as one PDF, ``_build/lra-book.pdf``; returns an exit status.
+
+    Every page of ``_build/html``, in the order of ``_toc.yml``, is printed
+    by headless Chromium (the theme's print styles; MathJax given time to
+    typeset), and the pages are joined with an outline entry per chapter.
+    Offline: nothing is fetched.
+    """
+    import tempfile
+
+    from pypdf import PdfReader, PdfWriter
+
+    from .io import atomic_write
+
+    root = Path.cwd() if root is None else Path(root)
+    html = root / "_build" / "html"
+    if not (html / "index.html").exists():
+        print("make pdf: error: the book is not built: run make book first", file=sys.stderr)
+        return 2
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        print("make pdf: error: needs Chromium (on Debian: apt-get install chromium)",
+              file=sys.stderr)
+        return 2
+    writer = PdfWriter()
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, page in enumerate(book_pages(root)):
+            source = html / f"{page}.html"
+            if not source.exists():
+                print(f"make pdf: error: {source} is missing: rebuild the book", file=sys.stderr)
+                return 2
+            target = Path(tmp) / f"{k:02d}.pdf"
+            command = [chromium, "--headless=new", "--no-sandbox", "--disable-gpu",
+                       "--no-pdf-header-footer", "--virtual-time-budget=20000",
+                       "--run-all-compositor-stages-before-draw",
+                       f"--print-to-pdf={target}", source.resolve().as_uri()]
+            done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+            if done.returncode != 0 or not target.exists():
+                print(f"make pdf: error: Chromium could not print {page}: "
+                      f"{done.stderr.strip()[-300:]}", file=sys.stderr)
+                return 2
+            title = re.search(r"<title>(.*?)</title>", source.read_text(errors="replace"), re.S)
+            title = _unescape(title.group(1)).split(" — ")[0].strip() if title else page
+            print(f"make pdf: {title}")
+            writer.append(PdfReader(str(target)), outline_item=title)
+        out = root / "_build" / "lra-book.pdf"
+        atomic_write(out, lambda path: writer.write(path))
+    print(f"the book as one PDF: {out}")
+    return 0
+
+
+def _unescape(text: str) -> str:
+    import html
+
+    return html.unescape(text)
+
+
 def main(argv=None) -> int:
-    """``python -m lra_lib.study build``: :func:`build_book`; ``check``: validate ``LRA_SET``."""
+    """``python -m lra_lib.study build``: :func:`build_book`; ``pdf``: :func:`build_pdf`;
+    ``check``: validate ``LRA_SET``."""
     argv = sys.argv[1:] if argv is None else argv
     if argv == ["build"]:
         return build_book()
+    if argv == ["pdf"]:
+        return build_pdf()
     if argv == ["check"]:
         try:
             study_parameters()
@@ -187,7 +293,7 @@ def main(argv=None) -> int:
             print(f"error: {exc}", file=sys.stderr)
             return 2
         return 0
-    print("usage: python -m lra_lib.study build | check", file=sys.stderr)
+    print("usage: python -m lra_lib.study build | pdf | check", file=sys.stderr)
     return 2
 
 

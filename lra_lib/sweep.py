@@ -640,6 +640,8 @@ def draft_study(params: LRAParameters | None = None, experiment: str = "drive",
                 memory_limit: float | None = None) -> xr.Dataset:
     """The draft's study: a grid of frequency ratios and damping ratios.
 
+    Every argument not listed here is :func:`sweep`'s.
+
     Parameters
     ----------
     experiment : str
@@ -650,8 +652,6 @@ def draft_study(params: LRAParameters | None = None, experiment: str = "drive",
         Grid size; the draft's ``npar`` = 10.
     ratio_range, zeta_range : (float, float)
         Ranges, spaced geometrically as Listing 1 (``np.geomspace``).
-
-    Every other argument is :func:`sweep`'s.
 
     Returns
     -------

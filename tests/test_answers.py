@@ -62,8 +62,9 @@ def test_numbers_follow_the_parameters():
 
 
 def test_text_formats():
-    assert Number(0.00125, "-", "x", "q2", 100.0, "%", ".3f").text == "0.125 %"
-    assert Number(151.666, "Hz", "x", "q1", digits=".2f").text == "151.67 Hz"
+    assert Number(0.00125, "-", "x", "q2", 100.0, "%", ".3f").text == "0.125\u00a0%"
+    assert Number(151.666, "Hz", "x", "q1", digits=".2f").text == "151.67\u00a0Hz"
+    assert Number(9.03e-16, "-", "x", "q4", digits=".0e").text == "9 × 10⁻¹⁶"
     assert Number(4348.2, "-", "x", "q1", digits=",.0f").text == "4,348"
 
 

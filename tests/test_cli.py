@@ -143,7 +143,20 @@ def test_sweep_every_network(capsys, tmp_path):
 
 def test_human_output(capsys):
     _, out, _ = run(capsys, "steady", "--ratio", "1")
-    assert "source_power_w:" in out and "{" not in out
+    lines = dict(line.split(None, 1) for line in out.splitlines() if line.strip())
+    assert "{" not in out
+    # units scaled for people: the draft's 1 N at f_n moves the skin by tens of µm
+    assert lines["x_skin_amplitude"].endswith("µm") and lines["ee"].endswith("%")
+    assert lines["frequency"] == "150\u00a0Hz"
+    _, out, _ = run(capsys, "modes")
+    assert "damping_ratio" in out and "oscillatory" in out and "yes" in out
+
+
+def test_at_mode_drives_at_the_coupled_mode(capsys):
+    out = run_json(capsys, "steady", "--at-mode", "--voltage", "1")
+    assert out["frequency_hz"] == pytest.approx(modes(networks.draft().system()).lra_frequency_hz)
+    assert main(["steady", "--at-mode", "--ratio", "1"]) == 2
+    assert "not allowed with argument" in capsys.readouterr().err
 
 
 def test_bench_small(capsys):

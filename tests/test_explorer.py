@@ -49,7 +49,7 @@ def test_drive_and_network_menus(ex):
     assert ex.state["drive_frequency_hz"] == pytest.approx(180.0)
     marker = ex.figure.axes[0].get_lines()[3].get_xdata()[0]
     assert marker == pytest.approx(180.0)
-    assert "180.0 Hz" in ex.summary.value and "V" in ex.summary.value
+    assert "180\u00a0Hz" in ex.summary.value and "V" in ex.summary.value
     assert sum(ex.state["shares"].values()) == pytest.approx(1.0, rel=1e-9)   # all of it
     ex.controls["network"].value = "Kelvin-Voigt skin (parallel)"
     assert NETWORK_CHOICES[ex.controls["network"].value] == "kelvin_voigt"
@@ -63,7 +63,37 @@ def test_stroke_flag_in_summary(ex):
 
 def test_widget_assembles():
     w = Explorer(n_freq=50).widget()
-    assert len(w.children) == 3 and len(w.children[0].children) == 8
+    assert len(w.children) == 4 and len(w.children[1].children) == 10
+    assert "exactly" in w.children[0].value
+
+
+@pytest.mark.parametrize("values", [
+    dict(),                                            # Table 1: 300 N/m, 1.565 N s/m
+    dict(zeta=0.0123, m2=0.1873, k_skin=437.0, b_skin=2.0071),
+    dict(zeta=5.0, n_contact=8, m2=0.9, k_skin=5000.0),   # beyond the usual ranges
+])
+def test_starts_exactly_at_the_parameters_and_clamps_nothing(values):
+    p = LRAParameters(**values)
+    ex = Explorer(p, n_freq=50)
+    assert ex.parameters() == p
+    c = ex.controls
+    for name in ("zeta", "m2", "k_skin", "b_skin"):
+        control = c[name]
+        assert control.value == getattr(p, name)
+        position = ((np.log10(control.value) if name == "zeta" else control.value)
+                    - control.min) / control.step
+        assert abs(position - round(position)) < 1e-9, name          # on the step grid
+    assert c["n_contact"].value == p.n_contact
+
+
+def test_at_mode_and_actuator_menu(ex):
+    ex.controls["at_mode"].value = True
+    assert ex.state["drive_frequency_hz"] == pytest.approx(ex.state["lra_mode_hz"], rel=1e-12)
+    assert ex.controls["ratio"].disabled and "the LRA's mode" in ex.summary.value
+    ex.controls["actuator"].value = "G1040003D (a real coin LRA)"
+    p = ex.parameters()
+    assert p.r_e == 13.8 and p.zeta == pytest.approx(0.05006, rel=1e-3)
+    assert ex.controls["zeta"].value == pytest.approx(p.zeta)
 
 
 def test_live_notebook_runs():

@@ -13,7 +13,7 @@ from lra_lib.sweep import draft_study, sweep  # noqa: E402
 
 @pytest.fixture(scope="module")
 def table():
-    return draft_study(n_ratio=4, n_zeta=3, method="exact", cycles=40)
+    return draft_study(n_ratio=4, n_zeta=3, method="exact", cycles=40, drive="voltage")
 
 
 @pytest.mark.parametrize("quantity", sorted(HEATMAP_QUANTITIES))
@@ -21,11 +21,21 @@ def test_every_quantity_plots_with_labels(table, quantity):
     ax = plot_heatmap(table, quantity)
     assert "[-]" in ax.get_xlabel() and "ζ" in ax.get_ylabel()
     cbar_label = ax.figure.axes[-1].get_ylabel()
-    assert cbar_label == HEATMAP_QUANTITIES[quantity][0]
+    label, unit, _ = HEATMAP_QUANTITIES[quantity]
+    assert cbar_label.startswith(label + " [") and cbar_label.endswith("]")
     mesh = ax.collections[0]
-    np.testing.assert_allclose(np.asarray(mesh.get_array()).reshape(3, 4),
-                               table[quantity].values.T)
+    drawn = np.asarray(mesh.get_array()).reshape(3, 4)
+    # drawn as read: shares in percent, other units with a prefix (a power of 1000)
+    scale = drawn.flat[0] / table[quantity].values.T.flat[0]
+    np.testing.assert_allclose(drawn, scale * table[quantity].values.T, rtol=1e-12)
+    if unit == "%" and quantity != "leak_percent":
+        assert scale == pytest.approx(100) and cbar_label.endswith("[%]")
+    else:
+        assert np.log10(scale) / 3 == pytest.approx(round(np.log10(scale) / 3))
     assert len(ax.texts) == 12
+    assert not any("e-" in t.get_text() or "e+" in t.get_text() for t in ax.texts)
+    # every row labelled
+    assert len(ax.get_yticklabels()) == 3
     plt.close(ax.figure)
 
 

@@ -10,7 +10,7 @@ missing), served from a local HTTP server, and checks that
 * every image has loaded (natural width > 0);
 * every internal link resolves, to a page and, with a fragment, to an id;
 
-and saves a screenshot of each page under ``_build/screenshots/``.
+and saves a full-page screenshot of each page under ``_build/screenshots/``.
 
 Without a built book or a browser the tests are skipped, unless
 ``LRA_REQUIRE_BROWSER=1`` (as CI sets after ``make book``), when that is a
@@ -105,6 +105,13 @@ return {
   rawTex: maths.filter(m => !m.querySelector('mjx-container')).map(m => m.textContent.slice(0, 60)),
   images: Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]),
   links: Array.from(document.querySelectorAll('a[href]')).map(a => a.getAttribute('href')),
+  // code, outputs, tables and equations wider than the page: cut off behind a scrollbar
+  scrolled: Array.from(document.querySelectorAll(
+      '.bd-article pre, .bd-article div.output, ' +
+      '.bd-article .pst-scrollable-table-container, .bd-article div.math, ' +
+      '.bd-article mjx-container[display="true"]'))
+    .filter(e => e.scrollWidth > e.clientWidth + 2 && e.clientWidth > 0)
+    .map(e => (e.textContent || '').trim().slice(0, 70)),
 };
 """
 
@@ -127,6 +134,26 @@ def _network_problems(driver, base):
     return problems
 
 
+FULL_PAGE = """
+const heights = [document.documentElement.scrollHeight, document.body.scrollHeight];
+for (const el of document.querySelectorAll('.bd-main, .bd-content, .bd-article-container')) {
+  heights.push(el.scrollHeight);
+}
+return Math.max(...heights);
+"""
+
+
+def _full_page_screenshot(driver, path):
+    """The whole page, top to bottom: the window grown to the page's height."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    height = min(int(driver.execute_script(FULL_PAGE)), 16000)
+    driver.set_window_size(1300, height + 140)        # the browser's frame takes its share
+    try:
+        driver.save_screenshot(str(path))
+    finally:
+        driver.set_window_size(1300, 2000)
+
+
 @functools.lru_cache(maxsize=None)
 def _ids(path):
     """Every id of an HTML file: the targets of its fragment links."""
@@ -140,14 +167,15 @@ def test_page_is_whole(page, server, browser):
     browser.get(server + page)
     assert browser.execute_async_script(WAIT_FOR_MATHJAX), f"{page}: MathJax did not start"
     facts = browser.execute_script(PAGE_FACTS)
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    browser.save_screenshot(str(SHOTS / (page.replace("/", "__")[:-5] + ".png")))
+    _full_page_screenshot(browser, SHOTS / (page.replace("/", "__")[:-5] + ".png"))
 
     errors = [e["message"] for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, f"{page}: console errors: {errors}"
     problems = _network_problems(browser, server)
     assert not problems, f"{page}: {problems}"
     assert facts["typeset"] == facts["math"], f"{page}: raw TeX left: {facts['rawTex']}"
+    if not page.endswith("api.html"):   # the API reference's signatures may be long
+        assert not facts["scrolled"], f"{page}: cut off behind a scrollbar: {facts['scrolled']}"
     broken = [src for src, complete, width in facts["images"] if not (complete and width > 0)]
     assert not broken, f"{page}: images not loaded: {broken}"
 
@@ -164,6 +192,46 @@ def test_page_is_whole(page, server, browser):
             assert unquote(target.fragment) in _ids(path), f"{page}: no anchor for {href}"
 
 
+PDF = ROOT / "_build" / "lra-book.pdf"
+
+
+def test_the_pdf_has_every_chapter():
+    if not PDF.exists():
+        if REQUIRED:
+            pytest.fail("the PDF is not built (make pdf)")
+        pytest.skip("the PDF is not built (make pdf)")
+    from pypdf import PdfReader
+
+    from lra_lib.study import book_pages
+    reader = PdfReader(str(PDF))
+    titles = [item.title for item in reader.outline]
+    pages = book_pages(ROOT)
+    assert len(titles) == len(pages)
+    import unicodedata
+    from html import unescape
+    text = " ".join(page.extract_text() or "" for page in reader.pages)
+    text = " ".join(unicodedata.normalize("NFKC", text).split())      # ligatures, line breaks
+    for page, title in zip(pages, titles):
+        html = (HTML / f"{page}.html").read_text(errors="replace")
+        name = unescape(re.search(r"<title>(.*?)</title>", html, re.S).group(1))
+        name = name.split(" — ")[0].strip()
+        assert title == name, (page, title, name)
+        assert " ".join(unicodedata.normalize("NFKC", name).split())[:25] in text, \
+            f"the PDF lacks {page}"
+    assert "\\frac" not in text and "\\begin{" not in text       # every equation typeset
+    assert len(reader.pages) > len(pages)
+
+
 def test_every_chapter_has_a_page():
     for md in (ROOT / "notebooks").glob("*.md"):
         assert f"notebooks/{md.stem}.html" in PAGES, md.stem
+
+
+def test_references_are_labelled_as_the_text_cites_them():
+    html = (HTML / "book" / "references.html").read_text(errors="replace")
+    labels = [re.sub(r"<[^>]+>", "", m) for m in re.findall(
+        r'<span class="label">((?:<span class="fn-bracket">.</span>|[^<])*)</span>', html)]
+    assert labels, "no bibliography labels found"
+    for label in labels:                       # [Brisben et al. 1999], [Qualcomm n.d.]
+        assert re.fullmatch(r"\[?[A-Z][^\[\]{}]* (\d{4}|n\.d\.)\]?", label.strip()), label
+    assert labels == sorted(labels, key=str.lower)   # by author, then year
