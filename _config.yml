@@ -27,6 +27,10 @@ html:
   use_edit_page_button: false
   home_page_in_navbar: true
 
+# The PDF is printed from the HTML (make pdf), not through LaTeX.
+latex:
+  use_jupyterbook_latex: false
+
 launch_buttons:
   notebook_interface: classic
   binderhub_url: ""
@@ -37,6 +41,7 @@ sphinx:
     dedupe_assets: book/_ext
     stamp: book/_ext
     authoryear: book/_ext
+    parallel_reads: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon

@@ -176,9 +176,14 @@ def build_book(root: Path | None = None) -> int:
     except ValueError as exc:
         print(f"make book: error: {exc}", file=sys.stderr)
         return 2
-    command = [str(Path(sys.executable).with_name("jupyter-book")), "build", str(root),
+    command = [sys.executable, "-m", "lra_lib.study", "jupyter-book", "build", str(root),
                "-W", "-n", "--keep-going"]
     env = dict(os.environ)
+    # the chapters run in parallel, a process per core: single-threaded BLAS in
+    # each, or their threads contend for the cores (the batched 6 x 6 products
+    # gain nothing from more threads)
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.setdefault(name, "1")
     if not items:
         env.pop(SET_ENV, None)
         return subprocess.call(command, env=env)
@@ -278,10 +283,37 @@ def _unescape(text: str) -> str:
     return html.unescape(text)
 
 
+def _jupyter_book(argv) -> int:
+    """Jupyter Book's command line, its Sphinx build reading with one process per core.
+
+    Jupyter Book 1's ``build`` has no ``-j``; its ``build_sphinx`` takes
+    ``jobs``, passed here. The notebooks are executed as Sphinx reads them,
+    so this runs them in parallel (``book/_ext/parallel_reads.py``).
+    """
+    import functools
+
+    import jupyter_book.sphinx
+    from jupyter_book.cli.main import main as jupyter_book_main
+
+    jobs = max(1, min(os.cpu_count() or 1, 4))
+    jupyter_book.sphinx.build_sphinx = functools.partial(jupyter_book.sphinx.build_sphinx,
+                                                         jobs=jobs)
+    try:
+        jupyter_book_main(args=argv, prog_name="jupyter-book", standalone_mode=False)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    except Exception as exc:   # click's usage errors and a failed build
+        print(f"jupyter-book: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv=None) -> int:
     """``python -m lra_lib.study build``: :func:`build_book`; ``pdf``: :func:`build_pdf`;
     ``check``: validate ``LRA_SET``."""
     argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["jupyter-book"]:
+        return _jupyter_book(argv[1:])
     if argv == ["build"]:
         return build_book()
     if argv == ["pdf"]:
