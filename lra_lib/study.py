@@ -205,7 +205,10 @@ def build_book(root: Path | None = None) -> int:
     if failed:
         print(f"{len(failed)} finding(s) of the book do not hold for these parameters "
               f"(each is marked on its page):")
-        for chapter in dict.fromkeys(f["chapter"] for f in failed):
+        # in reading order: the chapters run in parallel and finish in any order
+        order = {Path(page).name: k for k, page in enumerate(book_pages(root))}
+        for chapter in sorted(dict.fromkeys(f["chapter"] for f in failed),
+                              key=lambda c: order.get(c, len(order))):
             print(f"  {chapter}:")
             for f in failed:
                 if f["chapter"] == chapter:

@@ -99,3 +99,29 @@ def test_make_test_ignores_an_exported_lra_set():
     proc = subprocess.run(["make", "-n", "test"], cwd=nbref.ROOT, capture_output=True,
                           text=True, env={**os.environ, SET_ENV: "m2=1000"})
     assert "LRA_SET is set in your shell" in proc.stdout + proc.stderr
+
+
+def test_set_build_lists_failed_findings_in_reading_order(monkeypatch, tmp_path, capsys):
+    """The chapters run in parallel; the summary still follows the book."""
+    import json
+    import shutil
+    from pathlib import Path
+
+    from lra_lib import study
+    root = Path(__file__).resolve().parents[1]
+    shutil.copy(root / "_toc.yml", tmp_path / "_toc.yml")
+    monkeypatch.setenv(SET_ENV, "n_contact=2")
+
+    def finish_in_any_order(command, env):
+        assert command[:4] == [study.sys.executable, "-m", "lra_lib.study", "jupyter-book"]
+        assert env["OPENBLAS_NUM_THREADS"] == os.environ.get("OPENBLAS_NUM_THREADS", "1")
+        with open(env[study.FINDINGS_ENV], "a") as fh:
+            for chapter in ("conclusions", "q1_model", "hands"):
+                fh.write(json.dumps({"chapter": chapter, "finding": f"in {chapter}"}) + "\n")
+        return 0
+
+    monkeypatch.setattr(study.subprocess, "call", finish_in_any_order)
+    assert study.build_book(tmp_path) == 0
+    out = capsys.readouterr().out
+    assert "3 finding(s)" in out
+    assert out.index("q1_model:") < out.index("hands:") < out.index("conclusions:")
