@@ -28,6 +28,7 @@ from .haptics import haptic_event, haptic_events
 from .network import Spring
 from .parameters import LRAParameters
 from .perception import threshold_displacement
+from .sensitivity import FACTORS
 from .steady import steady_state
 
 __all__ = ["Number", "key_numbers", "summary_curves", "ZETA_RESONANT", "ZETA_DAMPED",
@@ -40,6 +41,8 @@ ZETA_RESONANT, ZETA_DAMPED = 0.01, 1.0
 CLICK_BAND = (0.5, 300.0)
 #: The detuning at which the cost of missing the mode is quoted. [-]
 DETUNING = 0.05
+#: Drive frequencies, in units of the LRA's mode, between which ee's fall is quoted. [-]
+EE_BAND = (0.95, 1.05)
 
 
 @dataclass(frozen=True)
@@ -117,7 +120,7 @@ def _efficiency_numbers(p, f_mode):
             net = net.extended(Spring("lra_spring", "lra", "case", factor * p.k1))
         ee_k1.append(float(metrics.ee(steady_state(net.system(), p.f_n))))
     ee_k1 = np.array(ee_k1)
-    band = steady_state(_draft(p.replace(zeta=ZETA_RESONANT)), f_mode * np.array([0.95, 1.05]))
+    band = steady_state(_draft(p.replace(zeta=ZETA_RESONANT)), f_mode * np.array(EE_BAND))
     ee_band = metrics.ee(band)
     return {
         "ee_resonant": Number(float(metrics.ee(res)), "-",
@@ -130,7 +133,7 @@ def _efficiency_numbers(p, f_mode):
                                f"relative spread of ee at {p.f_n:g} Hz over K1 = 0 to 4 K1, "
                                "B1 fixed", "q4_experiments", digits=".0e"),
         "ee_band_ratio": Number(float(ee_band[0] / ee_band[1]), "-",
-                                f"ee at 0.95 over ee at 1.05 times the mode, ζ = "
+                                f"ee at {EE_BAND[0]:g} over ee at {EE_BAND[1]:g} times the mode, ζ = "
                                 f"{ZETA_RESONANT:g}", "q4_experiments", digits=".3f"),
         "eo_ratio": Number(float(metrics.eo_displacement(res) / metrics.eo_displacement(damp)),
                            "-", f"skin displacement per newton at the mode, ζ = "
@@ -231,15 +234,16 @@ def _hand_numbers(p):
         system = networks.build(name, p).system()
         rows[name] = float(metrics.ee(steady_state(system,
                                                    model.modes(system).lra_frequency_hz)))
-    stiff = p.replace(k_skin=1200.0)
-    system = networks.draft(stiff).system()
+    k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
+    system = networks.draft(p.replace(k_skin=k_high)).system()
     return {
         "parallel_over_series": Number(rows["kelvin_voigt"] / rows["draft"], "-",
                                        "ee at the mode, Kelvin-Voigt skin over the draft's",
                                        "hands", digits=".0f"),
         "ee_stiff_skin": Number(float(metrics.ee(steady_state(
             system, model.modes(system).lra_frequency_hz))), "-",
-            "ee at the mode with K_skin = 1200 N/m per contact", "hands", 100.0, "%", ".2f"),
+            f"ee at the mode with K_skin = {k_high:g} N/m per contact", "hands", 100.0, "%",
+            ".2f"),
     }
 
 

@@ -21,7 +21,8 @@ import numpy as np
 
 from .parameters import LRAParameters
 
-__all__ = ["DraftFlows", "draft_system", "draft_energy_flows", "draft_point", "draft_rms"]
+__all__ = ["DraftFlows", "draft_system", "draft_energy_flows", "draft_point", "draft_rms",
+           "draft_gain"]
 
 #: Listing 2's time step. [s]
 DT = 1.0e-4
@@ -144,3 +145,46 @@ def draft_rms(x: np.ndarray, tr: float = TIMERANGE) -> float:
     included; ``tr`` therefore has no effect.
     """
     return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
+
+
+def draft_gain(p: LRAParameters, waveform: str, ratios, zetas, cycles: float = 400,
+               dt: float = DT, window: float = TIMERANGE) -> tuple[np.ndarray, np.ndarray]:
+    """The gain ``|x3| / |x1|`` of Listing 1's experiment as Listing 2 computes it.
+
+    Listing 1 holds the drive at ``p.f_n`` and sets the LRA's natural
+    frequency to ``ratio * p.f_n``; the gain is :func:`draft_rms` of the skin
+    over that of the LRA mass, whole record, start-up and mean included
+    (erratum 7). The simulation is the library's exact one.
+
+    Parameters
+    ----------
+    waveform : str
+        ``"sine"`` or ``"pulse"`` (:func:`lra_lib.drives.make_drive`).
+    ratios, zetas : array_like
+        The grid: LRA natural frequency over the drive's [-], damping ratios [-].
+    cycles, dt, window : float
+        Run length in drive periods [-], time step [s], and the analysis window's
+        final fraction of the run [-].
+
+    Returns
+    -------
+    gain, x1_offset : ndarray, shape (len(ratios), len(zetas))
+        The draft's gain [-], and the LRA mass's mean position over the
+        window [m] (the pulse train's mean force holds it off its rest).
+    """
+    from . import drives, networks
+    from .simulate import simulate
+
+    t = drives.time_grid(cycles / p.f_n, dt)
+    u = drives.make_drive(waveform, t, p.f_n)
+    start = int(len(t) * (1 - window))
+    ratios, zetas = np.asarray(ratios, dtype=float), np.asarray(zetas, dtype=float)
+    gain = np.empty((ratios.size, zetas.size))
+    offset = np.empty_like(gain)
+    for i, r in enumerate(ratios):
+        for j, z in enumerate(zetas):
+            q = p.replace(zeta=float(z), f_n=float(r * p.f_n))
+            traj = simulate(networks.draft(q).system(), t, u)
+            gain[i, j] = draft_rms(traj["x_skin"]) / draft_rms(traj["x_lra"])
+            offset[i, j] = traj["x_lra"][start:].mean()
+    return gain, offset

@@ -108,12 +108,14 @@ def percent(share: float, digits: int = 3) -> str:
 
 
 def complex_text(z: complex, digits: int = 3) -> str:
-    """``a ± bj`` with ``digits`` significant figures and a proper minus sign."""
+    """``a ± bj`` with ``digits`` significant figures and a proper minus sign.
+
+    Parts outside 0.01 to 10⁴ are written as powers of ten (:func:`sci`).
+
+    >>> complex_text(-3.111e4 + 0j, 4)
+    '−3.111 × 10⁴ + 0j'
+    """
     z = complex(z)
-
-    def part(x):
-        return f"{abs(x):.{digits}g}" if x != 0 else "0"
-
     sign = "−" if z.imag < 0 else "+"
-    real = ("−" if z.real < 0 else "") + part(z.real)
-    return f"{real} {sign} {part(z.imag)}j"
+    real = ("−" if z.real < 0 else "") + sci(abs(z.real), digits)
+    return f"{real} {sign} {sci(abs(z.imag), digits)}j"

@@ -62,7 +62,7 @@ import scipy.linalg
 from .checks import check_closure, show
 from .moments import WindowMoments, interval_vectors, moments_from_states
 from .simulate import Trajectory
-from .system import LinearSystem
+from .system import FlowBalance, LinearSystem
 
 __all__ = ["METHODS", "EnergyLedger", "window_start", "energy_ledger", "ledger_from_moments",
            "form_energies", "interval_weights", "instantaneous_powers", "interval_energies",
@@ -126,7 +126,7 @@ def interval_weights(system: LinearSystem, dt: float, forms=None) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class EnergyLedger:
+class EnergyLedger(FlowBalance):
     """Energy of every flow over a window, the stores at its ends, and the balance.
 
     Every value is a float for one simulation, or an array over a batch.
@@ -165,22 +165,6 @@ class EnergyLedger:
     method: str
     system: LinearSystem
     throughput: object = None
-
-    def __getitem__(self, name: str):
-        """The energy of a flow over the window, e.g. ``led["skin_damper"]``. [J]"""
-        if name not in self.flows:
-            raise KeyError(f"no flow {name!r}; flows: {', '.join(self.flows)}")
-        return self.flows[name]
-
-    @property
-    def source_total(self):
-        """Energy of the balance's sources (the actuator, or the supply with a coil). [J]"""
-        return sum(self.flows[k] for k in self.system.sources)
-
-    @property
-    def loss_total(self):
-        """Energy of the balance's losses (every damper, and the coil's copper). [J]"""
-        return sum(self.flows[k] for k in self.system.losses)
 
     @property
     def stored_change(self):

@@ -30,7 +30,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .system import LinearSystem
+from .system import FlowBalance, LinearSystem
 
 __all__ = ["SteadyState", "steady_state", "solve_phasors"]
 
@@ -169,7 +169,7 @@ def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarr
 
 
 @dataclass(frozen=True, eq=False)
-class SteadyState:
+class SteadyState(FlowBalance):
     """Periodic steady state of a system under ``U cos(2 pi f t)``.
 
     Array values broadcast over the drive frequencies and the system's
@@ -226,22 +226,6 @@ class SteadyState:
     def amplitudes(self) -> "Mapping[str, np.ndarray]":
         """The amplitude of every signal, computed when first read (what the metrics read)."""
         return _Amplitudes(self)
-
-    def __getitem__(self, name: str):
-        """Mean power of a flow, e.g. ``s["skin_damper"]``. [W]"""
-        if name not in self.flows:
-            raise KeyError(f"no flow {name!r}; flows: {', '.join(self.flows)}")
-        return self.flows[name]
-
-    @property
-    def source_total(self):
-        """Mean power of the balance's sources. [W]"""
-        return sum(self.flows[k] for k in self.system.sources)
-
-    @property
-    def loss_total(self):
-        """Mean power of the balance's losses. [W]"""
-        return sum(self.flows[k] for k in self.system.losses)
 
     @property
     def residual(self):

@@ -37,10 +37,34 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["Terms", "LinearSystem", "INPUT_UNITS"]
+__all__ = ["Terms", "LinearSystem", "INPUT_UNITS", "FlowBalance"]
 
 #: The inputs a system can have, and their units.
 INPUT_UNITS = {"force": "N", "current": "A", "voltage": "V"}
+
+
+class FlowBalance:
+    """Flows by name and their totals by the system's balance.
+
+    For results that hold ``flows`` (name -> energy [J] or mean power [W])
+    and the ``system`` they came from: a ledger, a steady state.
+    """
+
+    def __getitem__(self, name: str):
+        """A flow by name, e.g. ``result["skin_damper"]``. [J or W]"""
+        if name not in self.flows:
+            raise KeyError(f"no flow {name!r}; flows: {', '.join(self.flows)}")
+        return self.flows[name]
+
+    @property
+    def source_total(self):
+        """The balance's sources: the actuator, or the supply with a coil. [J or W]"""
+        return sum(self.flows[k] for k in self.system.sources)
+
+    @property
+    def loss_total(self):
+        """The balance's losses: every damper, and the coil's copper. [J or W]"""
+        return sum(self.flows[k] for k in self.system.losses)
 
 
 @dataclass(frozen=True, eq=False)

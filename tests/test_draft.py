@@ -29,3 +29,24 @@ def test_draft_rms_is_the_whole_record():
     x = np.concatenate([np.zeros(75), np.ones(25)])
     assert draft_rms(x) == pytest.approx(0.5)          # not 1.0, the window's RMS
     assert draft_rms(x, tr=0.5) == draft_rms(x, tr=0.1)
+
+
+def test_draft_gain_against_momentum_and_the_pulse_offset():
+    """Listing 2's whole-record gain: within 1 % of the steady state's for the sine
+    (momentum fixes |x3/x1|); the pulse train's mean force offsets x1 by -F/K1."""
+    from lra_lib import networks
+    from lra_lib.draft import draft_gain
+    from lra_lib.steady import steady_state
+    p = LRAParameters()
+    ratios, zetas = np.array([0.95, 1.05]), np.array([0.01, 1.0])
+    gain, _ = draft_gain(p, "sine", ratios, zetas)          # the draft's 400 cycles
+    for i, r in enumerate(ratios):
+        for j, z in enumerate(zetas):
+            s = steady_state(networks.draft(p.replace(zeta=z, f_n=r * p.f_n)).system(), p.f_n)
+            steady = abs(s.phasor("x_skin") / s.phasor("x_lra"))
+            assert gain[i, j] == pytest.approx(steady, rel=0.01)
+    t = drives.time_grid(100 / p.f_n)
+    mean_force = drives.make_drive("pulse", t, p.f_n).mean()
+    _, offset = draft_gain(p, "pulse", ratios, zetas[1:], cycles=100)
+    k1 = (2 * np.pi * ratios * p.f_n) ** 2 * p.m1
+    assert offset[:, 0] == pytest.approx(-mean_force / k1, rel=0.05)
