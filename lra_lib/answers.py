@@ -31,7 +31,7 @@ from .perception import threshold_displacement
 from .sensitivity import FACTORS
 from .steady import steady_state
 
-__all__ = ["Number", "key_numbers", "summary_curves", "ZETA_RESONANT", "ZETA_DAMPED",
+__all__ = ["Number", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
            "CLICK_BAND", "SUMMARY_ZETAS"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
@@ -160,13 +160,8 @@ def _supply_numbers(p, f_mode):
         lambda f: -float(metrics.supply_to_skin_efficiency(steady_state(resonant_v, f))),
         bounds=(f_scan[k - 1], f_scan[k + 1]), method="bounded",
         options={"xatol": 1e-9 * f_mode}).x
-    detuned = {}
-    for name in ("draft", "g1040003d"):
-        q = actuator(name, p)
-        system = _draft(q, "voltage")
-        f0 = model.modes(system).lra_frequency_hz
-        detuned[name] = cost(steady_state(system, f0 * (1 + DETUNING))) \
-            / cost(steady_state(system, f0))
+    detuned = {name: float(detuning_cost(p, name, DETUNING)[0])
+               for name in ("draft", "g1040003d")}
     return {
         "eta_resonant": Number(float(metrics.supply_to_skin_efficiency(res_v)), "-",
                                f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, voltage "
@@ -188,6 +183,35 @@ def _supply_numbers(p, f_mode):
         "detuning_real": Number(detuned["g1040003d"], "-",
                                 "the same for the G1040003D", "battery_view", digits=".2f"),
     }
+
+
+def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, float]:
+    """What missing the mode costs an actuator in the phone, under a voltage drive.
+
+    Parameters
+    ----------
+    p : LRAParameters
+        The phone and the hand; the actuator's own values come from ``name``.
+    name : str
+        An actuator preset (:data:`lra_lib.actuators.ACTUATORS`).
+    detuning : array_like
+        Drive frequencies relative to the LRA's mode, minus 1 (0.05: 5 % above). [-]
+
+    Returns
+    -------
+    cost : ndarray
+        Supply power for the same skin displacement, over that at the mode. [-]
+    q_total : float
+        The mode's total quality factor, 1 / (2 ζ'), coil included. [-]
+    """
+    system = _draft(actuator(name, p), "voltage")
+    mode = model.modes(system)
+    f0 = mode.lra_frequency_hz
+    shifted = steady_state(system, f0 * (1 + np.asarray(detuning, dtype=float)))
+    at = steady_state(system, f0)
+    cost = (shifted["supply"] / shifted.amplitude("x_skin") ** 2) \
+        / (at["supply"] / at.amplitude("x_skin") ** 2)
+    return np.asarray(cost), 1 / (2 * mode.lra_damping_ratio)
 
 
 def _click_numbers(p, f_mode, condition="grasp"):

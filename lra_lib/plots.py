@@ -217,14 +217,15 @@ def plot_heatmap(ds, quantity: str, x: str = "ratio", y: str = "zeta", ax=None,
 def select(ds, sel: dict | None = None):
     """``ds`` with the dimensions in ``sel`` (name -> value) selected by value.
 
-    Numbers select the nearest grid value, names (a network, an actuator)
-    exactly. Returns the selection and the values actually chosen.
+    Numbers select the nearest grid value within the dimension's range,
+    names (a network, an actuator) exactly. Returns the selection and the
+    values actually chosen.
 
     Raises
     ------
     ValueError
-        For a name that is not a dimension, or a name or number that is not
-        on it.
+        For a name that is not a dimension, a name not on it, or a number
+        outside its range.
     """
     chosen = {}
     for dim, value in (sel or {}).items():
@@ -240,6 +241,11 @@ def select(ds, sel: dict | None = None):
                 number = float(value)
             except (TypeError, ValueError):
                 raise ValueError(f"{dim}: {value!r} is not a number") from None
+            lo, hi = float(np.min(coord)), float(np.max(coord))
+            slack = 1e-9 * max(abs(lo), abs(hi))
+            if not (lo - slack <= number <= hi + slack):
+                raise ValueError(f"{dim} = {number:g} is outside the sweep's {dim}, "
+                                 f"{lo:g} to {hi:g}")
             chosen[dim] = coord[int(np.argmin(np.abs(coord - number)))].item()
         ds = ds.sel({dim: chosen[dim]})
     return ds, chosen

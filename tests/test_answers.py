@@ -78,3 +78,17 @@ def test_docstring_examples(name):
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0
+
+
+def test_detuning_cost_is_least_at_the_mode_and_smaller_for_a_broader_resonance():
+    from lra_lib.answers import detuning_cost
+    p = LRAParameters()
+    detune = np.array([-0.05, -0.01, 0.0, 0.01, 0.05])
+    narrow, q_narrow = detuning_cost(p, "draft", detune)
+    broad, q_broad = detuning_cost(p, "g1040003d", detune)
+    assert narrow[2] == pytest.approx(1.0, abs=1e-12) and broad[2] == pytest.approx(1.0, abs=1e-12)
+    assert q_narrow > 3 * q_broad > 3
+    # the narrow resonance: dearer off the mode on both sides, and far dearer than the broad one
+    assert np.all(narrow[[0, 1, 3, 4]] > 1) and np.all(narrow[[0, 4]] > 3 * broad[[0, 4]])
+    with pytest.raises(ValueError, match="actuator"):
+        detuning_cost(p, "ERM", 0.05)

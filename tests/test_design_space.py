@@ -246,6 +246,10 @@ def test_cli_plot_any_variable_by_selection(capsys, tmp_path):
     assert (tmp_path / "l.svg").stat().st_size > 0 and line["quantity"] == "gain"
     assert main(["plot", str(path), "--quantity", "ee", "--out", str(tmp_path / "x.png")]) == 2
     assert "select all but one or two" in capsys.readouterr().err
+    # a value off the grid's range is refused, not quietly replaced by an end point
+    assert main(["plot", str(path), "--quantity", "ee", "--x", "ratio", "--y", "zeta",
+                 "--sel", "m2=5", "--out", str(tmp_path / "x.png")]) == 2
+    assert "m2 = 5 is outside the sweep's m2, 0.1 to 0.45" in capsys.readouterr().err
 
 
 def test_cli_sample_and_networks(capsys, tmp_path):
