@@ -37,13 +37,15 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["CONDITIONS", "RULE_OF_THUMB_250_HZ", "THRESHOLD_RANGE_HZ", "threshold_displacement",
-           "describe"]
+           "describe", "LABELS", "GRASP_OFFSETS_DB"]
 
 CONDITIONS = ("contactor", "grasp")
 #: The often-quoted detection threshold at 250 Hz (not verified). [m]
 RULE_OF_THUMB_250_HZ = 1.0e-7
 
-_GRASP_DB = ((40.0, 9.8), (300.0, 18.5))
+#: How far a grasp's threshold lies below a small probe's (Brisben, Hsiao &
+#: Johnson 1999): (frequency [Hz], offset [dB]) at the two ends, log-interpolated.
+GRASP_OFFSETS_DB = ((40.0, 9.8), (300.0, 18.5))
 #: The frequencies the curves cover; NaN outside. [Hz]
 THRESHOLD_RANGE_HZ = (20.0, 300.0)
 
@@ -72,19 +74,26 @@ def threshold_displacement(frequency_hz, condition: str = "grasp",
     fc = np.clip(f, 40.0, 250.0)
     curve = level_at_250_hz * (250.0 / fc) ** 2
     if condition == "grasp":
-        (f0, d0), (f1, d1) = _GRASP_DB
+        (f0, d0), (f1, d1) = GRASP_OFFSETS_DB
         frac = np.clip(np.log(f / f0) / np.log(f1 / f0), 0.0, 1.0)
         curve = curve * 10 ** (-(d0 + frac * (d1 - d0)) / 20)
     lo, hi = THRESHOLD_RANGE_HZ
     return np.where((f >= lo) & (f <= hi), curve, np.nan)
 
 
+#: Each curve's short name, what a legend says.
+LABELS = {"contactor": "large contactor (an upper bound)", "grasp": "grasp (a lower bound)"}
+(_F0, _DB0), (_F1, _DB1) = GRASP_OFFSETS_DB
+_SOURCES = {
+    "contactor": (f"shape after Gescheider & Verrillo, {1e6 * RULE_OF_THUMB_250_HZ:g} µm at "
+                  "250 Hz (rule of thumb, unverified)"),
+    "grasp": (f"the contactor's curve lowered {_DB0:g} dB ({_F0:g} Hz) to {_DB1:g} dB "
+              f"({_F1:g} Hz), Brisben, Hsiao & Johnson 1999; counts spatial summation twice"),
+}
+
+
 def describe(condition: str) -> str:
     """A one-line statement of a curve's source and contact condition."""
-    if condition == "contactor":
-        return ("large contactor (an upper bound): shape after Gescheider & Verrillo, "
-                "0.1 µm at 250 Hz (rule of thumb, unverified)")
-    if condition == "grasp":
-        return ("grasp (a lower bound): the contactor's curve lowered 9.8 dB (40 Hz) to 18.5 dB "
-                "(300 Hz), Brisben, Hsiao & Johnson 1999; counts spatial summation twice")
-    raise ValueError(f"condition must be contactor or grasp, got {condition!r}")
+    if condition not in CONDITIONS:
+        raise ValueError(f"condition must be contactor or grasp, got {condition!r}")
+    return f"{LABELS[condition]}: {_SOURCES[condition]}"
