@@ -588,26 +588,32 @@ _SUFFIX_UNITS = {"_w": "W", "_j": "J", "_m": "m", "_m_s": "m/s", "_m_s2": "m/s²
 _SHARE_KEYS = ("ee", "supply_to_skin_efficiency", "supply_to_mechanical_efficiency")
 
 
+def _split_unit(key):
+    """(name, unit) of a JSON key named after its unit (``stroke_peak_m``); unit None if not."""
+    for suffix in sorted(_SUFFIX_UNITS, key=len, reverse=True):
+        if key.endswith(suffix):
+            return key[: -len(suffix)].rstrip("_") or key, _SUFFIX_UNITS[suffix]
+    return key, None
+
+
 def _human(key, value):
     """A key and its value as a person reads them: the unit scaled (mm, µW, %)."""
     if isinstance(value, bool) or value is None:
         return key, "yes" if value is True else ("no" if value is False else "—")
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        if key in _SHARE_KEYS:
-            return key, percent(value)
-        for suffix in sorted(_SUFFIX_UNITS, key=len, reverse=True):
-            if key.endswith(suffix):
-                unit = _SUFFIX_UNITS[suffix]
-                name = key[: -len(suffix)].rstrip("_") or key
-                if unit == "%":
-                    return name, f"{value:.4g}\u00a0%"
-                if unit == "A rms":
-                    return name, eng(value, "A", 4) + " rms"
-                if " " in unit.partition("/")[0] or unit in ("rad", "B"):
-                    return name, f"{value:.4g}\u00a0{unit}"
-                return name, eng(value, unit, 5 if unit == "Hz" else 4)
+    if not isinstance(value, (int, float)):
+        return key, str(value)
+    if key in _SHARE_KEYS:
+        return key, percent(value)
+    name, unit = _split_unit(key)
+    if unit is None:
         return key, sci(value, 3) if isinstance(value, float) else str(value)
-    return key, str(value)
+    if unit == "%":
+        return name, f"{value:.4g}\u00a0%"
+    if unit == "A rms":
+        return name, eng(value, "A", 4) + " rms"
+    if " " in unit.partition("/")[0] or unit in ("rad", "B"):
+        return name, f"{value:.4g}\u00a0{unit}"
+    return name, eng(value, unit, 5 if unit == "Hz" else 4)
 
 
 def _table(rows):
@@ -630,7 +636,7 @@ def _print_human(result, indent=""):
             print(f"{indent}{key}:")
             columns = list(value[0])
             cells = [[_human(c, item.get(c))[1] for c in columns] for item in value]
-            heads = [_human(c, 0.0)[0] for c in columns]
+            heads = [c if c in _SHARE_KEYS else _split_unit(c)[0] for c in columns]
             widths = [max(len(h), *(len(r[k]) for r in cells)) for k, h in enumerate(heads)]
             print(indent + "  " + "  ".join(h.ljust(w) for h, w in zip(heads, widths)))
             for r in cells:
