@@ -62,6 +62,17 @@ def check_writable(path, extensions=None) -> Path:
     return path
 
 
+def _read_umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+# read once, at import: setting the umask to read it is process-wide, and
+# threads (a Dask sweep's) may be creating files while a write is renamed
+_UMASK = _read_umask()
+
+
 def atomic_write(path, write) -> Path:
     """Write a file through ``write(temporary_path)``, then rename it into place.
 
@@ -78,9 +89,7 @@ def atomic_write(path, write) -> Path:
     try:
         write(tmp)
         # a temporary file is private; the file it becomes is as any other new file
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -64,3 +64,11 @@ def test_suffixes():
     assert suffixed("source_power", "W") == "source_power_w"
     assert suffixed("v_skin_amplitude", "m/s") == "v_skin_amplitude_m_s"
     assert suffixed("ee", "-") == "ee"
+
+
+def test_a_written_file_has_a_new_file_s_permissions(tmp_path):
+    """The temporary file is private (0600); what it becomes is as ``open`` would make it."""
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    out = atomic_write(tmp_path / "atomic.txt", lambda p: open(p, "w").write("x"))
+    assert out.stat().st_mode & 0o777 == plain.stat().st_mode & 0o777
