@@ -13,20 +13,39 @@ it against the library, ``io`` reads and writes files, and ``cli`` is the
 ``lra`` command.
 """
 
-from . import (closed_forms, drives, haptics, ledger, metrics, model, moments, network,
-               networks, perception, simulate, steady, sweep, system)
-from .ledger import EnergyLedger, energy_ledger
-from .model import modes
-from .network import Actuator, Body, Coil, Connection, Damper, Network, Spring
-from .networks import NETWORKS
-from .parameters import LRAParameters, ParameterBatch
-from .simulate import Trajectory
-from .steady import SteadyState, steady_state
-from .system import LinearSystem
+import importlib
 
 __all__ = ["LRAParameters", "ParameterBatch", "Body", "Spring", "Damper", "Actuator", "Coil",
            "Connection", "Network", "NETWORKS", "LinearSystem", "Trajectory", "EnergyLedger",
-           "energy_ledger", "SteadyState", "steady_state", "modes",
+           "energy_ledger", "SteadyState", "steady_state", "modes", "load_network",
            "closed_forms", "drives", "haptics", "ledger", "metrics", "model", "moments",
            "network", "networks", "perception", "simulate", "steady", "sweep", "system"]
+
+#: Where each public name lives; modules and names are imported when first used,
+#: so that ``import lra_lib`` (and the ``lra`` command's start) stays light.
+_NAMES = {
+    "LRAParameters": "parameters", "ParameterBatch": "parameters",
+    "Body": "network", "Spring": "network", "Damper": "network", "Actuator": "network",
+    "Coil": "network", "Connection": "network", "Network": "network",
+    "NETWORKS": "networks", "LinearSystem": "system", "Trajectory": "simulate",
+    "EnergyLedger": "ledger", "energy_ledger": "ledger", "SteadyState": "steady",
+    "steady_state": "steady", "modes": "model", "load_network": "netfile",
+}
+
+
+def __getattr__(name):
+    if name in _NAMES:
+        value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
+    elif name in __all__:
+        value = importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module 'lra_lib' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
 __version__ = "0.3.0"

@@ -20,7 +20,7 @@ from .drives import make_drive, time_grid
 from .parameters import LRAParameters
 from .sweep import draft_study
 
-__all__ = ["run_bench", "run_sweep_bench", "large_grid"]
+__all__ = ["run_bench", "run_sweep_bench", "run_startup_bench", "large_grid"]
 
 
 def _seed_study(params, npar, cycles, drive, experiment, progress):
@@ -235,3 +235,39 @@ def run_sweep_bench(params: LRAParameters | None = None, steady_points: int = 2 
             "events": events, "seconds": float(np.median(times)),
             "events_per_s": events / float(np.median(times))}
     return out
+
+
+def run_startup_bench(runs: int = 7, progress=None) -> dict:
+    """How fast the ``lra`` command starts, against importing NumPy and SciPy.
+
+    Each command runs ``runs`` times in a fresh interpreter, interleaved so
+    that a busy machine slows all three alike; the medians are reported, and
+    their ratios to the baseline ``import numpy, scipy.linalg, scipy.signal``.
+
+    Returns
+    -------
+    dict
+        ``baseline_s``, ``help_s``, ``steady_help_s`` (medians [s]) and
+        ``help_ratio``, ``steady_help_ratio`` (to the baseline).
+    """
+    import subprocess
+    import sys
+
+    commands = {
+        "baseline": [sys.executable, "-c", "import numpy, scipy.linalg, scipy.signal"],
+        "help": [sys.executable, "-m", "lra_lib", "--help"],
+        "steady_help": [sys.executable, "-m", "lra_lib", "steady", "--help"],
+    }
+    times = {k: [] for k in commands}
+    for k in range(int(runs)):
+        for name, command in commands.items():
+            t0 = time.perf_counter()
+            subprocess.run(command, check=True, capture_output=True)
+            times[name].append(time.perf_counter() - t0)
+        if progress is not None:
+            progress(f"startup: run {k + 1}/{runs}")
+    med = {name: float(np.median(v)) for name, v in times.items()}
+    return {"runs": int(runs), "baseline_s": med["baseline"], "help_s": med["help"],
+            "steady_help_s": med["steady_help"],
+            "help_ratio": med["help"] / med["baseline"],
+            "steady_help_ratio": med["steady_help"] / med["baseline"]}

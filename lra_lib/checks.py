@@ -32,7 +32,7 @@ import warnings
 
 import numpy as np
 
-__all__ = ["AccuracyWarning", "MIN_SAMPLES_PER_PERIOD", "GOOD_SAMPLES_PER_PERIOD",
+__all__ = ["AccuracyWarning", "MemoryLimitError", "ResultTooLargeError", "MIN_SAMPLES_PER_PERIOD", "GOOD_SAMPLES_PER_PERIOD",
            "DEFAULT_MEMORY_LIMIT", "CLOSURE_TOLERANCE", "CLOSURE_LIMIT", "check_sampling",
            "check_nyquist", "check_memory", "check_contractive", "check_closure",
            "check_finite", "format_bytes", "show"]
@@ -52,6 +52,14 @@ CLOSURE_LIMIT = 1e-6
 
 class AccuracyWarning(UserWarning):
     """A result that is legitimate but limited; the message gives the figure."""
+
+
+class MemoryLimitError(ValueError):
+    """A request that would need more memory than its limit (estimated before it runs)."""
+
+
+class ResultTooLargeError(MemoryLimitError):
+    """A sweep's result larger than its memory limit: it can be written block by block."""
 
 
 def _warn(message):
@@ -122,17 +130,18 @@ def check_nyquist(system, dt) -> None:
               f"dt <= {0.1 / f.max():.3g} s would resolve it")
 
 
-def check_memory(nbytes, what: str, limit: float | None = None) -> None:
+def check_memory(nbytes, what: str, limit: float | None = None,
+                 error: type = MemoryLimitError) -> None:
     """Refuse a request that would need more than ``limit`` bytes.
 
     Raises
     ------
-    ValueError
-        With the estimate and the limit.
+    MemoryLimitError
+        (or ``error``, a subclass) with the estimate and the limit.
     """
     limit = DEFAULT_MEMORY_LIMIT if limit is None else float(limit)
     if not math.isfinite(nbytes) or nbytes > limit:
-        raise ValueError(f"{what} would need about {format_bytes(nbytes)} of memory, more than "
+        raise error(f"{what} would need about {format_bytes(nbytes)} of memory, more than "
                          f"the limit of {format_bytes(limit)}")
 
 

@@ -82,7 +82,7 @@ def view(params: LRAParameters, ratio: float = 1.0, drive: str = "force",
     mode = modes(system).lra_frequency_hz
     f_drive = mode if at_mode else ratio * params.f_n
     here = steady_state(system, f_drive)
-    skin = system.roles["skin_motion"]
+    skin = system.roles.skin_displacement
     total = float(here.source_total)
     state = {
         "network": network, "drive": drive, "input_unit": system.input_unit,
@@ -136,7 +136,7 @@ def _draw(figure, f, scan, state):
     unit = state["input_unit"]
     ax, ax_eff = figure.axes
     ax.clear()
-    skin = scan.system.roles["skin_motion"]
+    skin = scan.system.roles.skin_displacement
     for name, label in (("x_lra", "LRA mass"), ("x_case", "case"), (skin, "skin")):
         ax.loglog(f, scan.amplitude(name), label=label)
     ax.axvline(state["drive_frequency_hz"], color="k", lw=0.8, ls="--")

@@ -54,7 +54,14 @@ class Range(NamedTuple):
 
 
 def _known(name):
+    """Refuse a name that cannot be a dimension of any network.
+
+    An element value ``NAME.FIELD`` is checked against its network by the
+    sweep (:func:`lra_lib.sweep.sweep`).
+    """
     names = LRAParameters.field_names()
+    if "." in name and all(part.strip() for part in name.split(".")):
+        return
     if name not in names and name not in NUMERIC_EXTRA and name not in CATEGORICAL:
         raise ValueError(f"unknown dimension {name!r}; dimensions are the parameters "
                          f"({', '.join(names)}), {', '.join(NUMERIC_EXTRA)} and "

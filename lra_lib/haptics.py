@@ -163,9 +163,7 @@ def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> Hapti
         If the system has no skin.
     """
     system = traj.system
-    skin = system.roles.get("skin_motion")
-    if skin is None:
-        raise ValueError(f"{system.name} has no skin: a haptic event's figures are the skin's")
+    skin, skin_v = _skin_signals(system)
     led = energy_ledger(traj, window=1.0)
     x = traj[skin]
     envelope = vibration_envelope(x, traj.dt, frequency)
@@ -177,11 +175,18 @@ def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> Hapti
     stroke = peak(traj, "stroke")
     return HapticEvent(
         flows=dict(led.flows), input_energy=float(led.source_total),
-        peak_skin_displacement=peak(traj, skin), peak_skin_velocity=peak(traj, "v_" + skin[2:]),
+        peak_skin_displacement=peak(traj, skin), peak_skin_velocity=peak(traj, skin_v),
         peak_envelope=float(top), peak_stroke=stroke,
         exceeds_stroke_limit=bool(exceeds_stroke_limit(system, stroke)),
         rise_time=float(rise), decay_time=float(max(last10 - drive_end, 0.0)),
         drive_end=float(drive_end), t=t, envelope=envelope)
+
+
+def _skin_signals(system):
+    """The skin's displacement and velocity signals; refused for a model without skin."""
+    if not system.roles.has_skin:
+        raise ValueError(f"{system.name} has no skin: a haptic event's figures are the skin's")
+    return system.roles.skin_displacement, system.roles.skin_velocity
 
 
 def ring_down_time(system: LinearSystem, time_constants: float = 7.0) -> float:
@@ -423,9 +428,7 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
         that is not finite and positive, cycles that do not fall on samples,
         fewer than 16 samples per period, or an undamped system.
     """
-    skin = system.roles.get("skin_motion")
-    if skin is None:
-        raise ValueError(f"{system.name} has no skin: a haptic event's figures are the skin's")
+    skin, _ = _skin_signals(system)
     shape = system.batch_shape
     f = np.asarray(frequency, dtype=float)
     try:
@@ -475,9 +478,8 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
         values = np.empty(size)
         values[where] = np.concatenate([r[k] for r in results])
         merged[k] = values.reshape(shape)
-    limit = system.roles.get("stroke_limit", np.inf)
-    return HapticEvents(exceeds_stroke_limit=merged["peak_stroke"] > limit, frequency=f,
-                        **merged)
+    return HapticEvents(exceeds_stroke_limit=exceeds_stroke_limit(system, merged["peak_stroke"]),
+                        frequency=f, **merged)
 
 
 def _event_batch(system, shape, idx, f, skin, amplitude, spp, n_drive, n_brake, n_ring):

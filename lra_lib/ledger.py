@@ -100,6 +100,25 @@ def interval_weights(system: LinearSystem, dt: float, forms=None) -> np.ndarray:
     """
     a, b = system.a, system.b
     q = system.flow_matrices() if forms is None else np.asarray(forms, dtype=float)
+    key = (a.shape, q.shape, float(dt), a.tobytes(), b.tobytes(), q.tobytes())
+    cached = _WEIGHTS.get(key)
+    if cached is None:
+        cached = _van_loan(a, b, q, dt)
+        cached.setflags(write=False)          # shared: no caller may change it
+        _WEIGHTS[key] = cached
+        while len(_WEIGHTS) > _WEIGHTS_KEPT:
+            _WEIGHTS.pop(next(iter(_WEIGHTS)), None)
+    return cached
+
+
+#: Van Loan weights already computed, by (A, B, forms, dt): a sweep's blocks and
+#: one ledger's flows and throughput share them. Oldest first.
+_WEIGHTS: dict = {}
+_WEIGHTS_KEPT = 16
+
+
+def _van_loan(a, b, q, dt):
+    """:func:`interval_weights` computed."""
     n = a.shape[-1]
     nw = n + 2
     f = np.zeros(a.shape[:-2] + (nw, nw))

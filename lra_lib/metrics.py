@@ -4,8 +4,9 @@ Every function takes a *result*: an :class:`~lra_lib.ledger.EnergyLedger`
 (energies over a window [J], amplitudes over it) or a
 :class:`~lra_lib.steady.SteadyState` (mean powers [W], amplitudes). A ratio
 of energies over a window and the same ratio of mean powers are the same
-figure, so one definition serves both. The system's ``roles`` say which
-flows are the skin's and which signal is the skin's motion
+figure, so one definition serves both. The system's
+:class:`~lra_lib.system.Roles` say which flows are the skin's and which body
+is the skin
 (:mod:`lra_lib.networks`).
 
 ======================================  =================================================
@@ -48,10 +49,6 @@ FIGURES = {
 }
 
 
-def _roles(result):
-    return result.system.roles
-
-
 def skin_dissipation(result):
     """Energy [J] or mean power [W] dissipated in the skin.
 
@@ -60,7 +57,7 @@ def skin_dissipation(result):
     ValueError
         If the system has no skin (the ``jig``).
     """
-    skin = _roles(result).get("skin", ())
+    skin = result.system.roles.skin
     if not skin:
         raise ValueError(f"{result.system.name} has no skin")
     return sum(result.flows[k] for k in skin)
@@ -113,28 +110,28 @@ def supply_to_mechanical_efficiency(result):
                   "the supply-to-mechanical efficiency")
 
 
-def _skin_motion(result):
-    name = _roles(result).get("skin_motion")
-    if name is None:
+def _skin_roles(result):
+    roles = result.system.roles
+    if roles.skin_body is None:
         raise ValueError(f"{result.system.name} has no skin")
-    return name
+    return roles
 
 
 def eo_displacement(result):
     """Output efficiency: skin displacement amplitude per force amplitude. [m/N]"""
-    return result.amplitudes[_skin_motion(result)] / result.amplitudes["force"]
+    return result.amplitudes[_skin_roles(result).skin_displacement] / result.amplitudes["force"]
 
 
 def eo_velocity(result):
     """Output efficiency: skin velocity amplitude per force amplitude. [m/(s N)]"""
-    name = "v_" + _skin_motion(result)[2:]
-    return result.amplitudes[name] / result.amplitudes["force"]
+    return result.amplitudes[_skin_roles(result).skin_velocity] / result.amplitudes["force"]
 
 
 def gain(result):
     """Skin displacement amplitude over the moving mass's. [-]"""
-    moving = _roles(result)["moving_motion"]
-    return result.amplitudes[_skin_motion(result)] / result.amplitudes[moving]
+    roles = _skin_roles(result)
+    return result.amplitudes[roles.skin_displacement] / result.amplitudes[
+        roles.moving_displacement]
 
 
 def peak(traj, name: str) -> float:
@@ -147,10 +144,7 @@ def exceeds_stroke_limit(system, stroke):
 
     False where the actuator states no limit.
     """
-    limit = system.roles.get("stroke_limit")
-    if limit is None:
-        return np.zeros(np.shape(stroke), dtype=bool)
-    return np.asarray(stroke) > limit
+    return system.roles.exceeds_stroke(stroke)
 
 
 def electrical_impedance(steady):
@@ -180,7 +174,7 @@ def motional_impedance(steady):
 def figures(result) -> dict:
     """Every figure of :data:`FIGURES` that the result's system defines."""
     out = {}
-    has_skin = bool(_roles(result).get("skin"))
+    has_skin = result.system.roles.has_skin
     has_coil = "supply" in result.flows
     if has_skin:
         out["ee"] = ee(result)

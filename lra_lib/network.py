@@ -49,28 +49,46 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
-from .system import INPUT_UNITS, LinearSystem, Terms
+from .system import INPUT_UNITS, LinearSystem, Roles, Terms
 
 __all__ = ["Body", "Spring", "Damper", "Actuator", "Coil", "Connection", "Network",
-           "DRIVES"]
+           "DRIVES", "ELEMENT_FIELDS"]
 
 #: The drives a network can have: what its input prescribes.
 DRIVES = tuple(INPUT_UNITS)
 
+#: Each kind of element's values as ``NAME.FIELD``: field -> (attribute, unit).
+ELEMENT_FIELDS = {
+    "body": {"m": ("mass", "kg")},
+    "spring": {"k": ("stiffness", "N/m")},
+    "damper": {"b": ("damping", "N s/m")},
+    "coil": {"r_e": ("resistance", "ohm"), "l_e": ("inductance", "H"),
+             "bl": ("force_constant", "N/A")},
+    "actuator": {"stroke_limit": ("stroke_limit", "m")},
+}
+#: Kinds of which a network has at most one, addressed by the kind's name.
+SINGLE = ("coil", "actuator")
 
-def _values(name, value, rule):
-    arr = np.asarray(value, dtype=float)
+
+def _values(name, value, rule, unit=""):
+    raw = np.asarray(value)
+    if raw.dtype == bool or not (np.issubdtype(raw.dtype, np.integer)
+                                 or np.issubdtype(raw.dtype, np.floating)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+    arr = raw.astype(float)
     if not np.all(np.isfinite(arr)):
         bad = float(arr[~np.isfinite(arr)].flat[0]) if arr.ndim else float(arr)
         raise ValueError(f"{name} must be finite, got {bad:g} (a parameter too large or "
                          f"too small for double precision?)")
+    unit = f" {unit}" if unit else ""
     if rule == "positive" and np.any(arr <= 0):
-        raise ValueError(f"{name} must be > 0, got {float(arr.min()):g}")
+        raise ValueError(f"{name} must be > 0{unit}, got {float(arr.min()):g}")
     if rule == "non-negative" and np.any(arr < 0):
-        raise ValueError(f"{name} must be >= 0, got {float(arr.min()):g}")
+        raise ValueError(f"{name} must be >= 0{unit}, got {float(arr.min()):g}")
     return value
 
 
@@ -93,7 +111,7 @@ class Body:
     description: str = ""
 
     def __post_init__(self):
-        _values(f"mass of body {self.name!r}", self.mass, "positive")
+        _values(f"mass of body {self.name!r}", self.mass, "positive", "kg")
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +136,7 @@ class Spring:
     description: str = ""
 
     def __post_init__(self):
-        _values(f"stiffness of spring {self.name!r}", self.stiffness, "non-negative")
+        _values(f"stiffness of spring {self.name!r}", self.stiffness, "non-negative", "N/m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,7 +161,7 @@ class Damper:
     description: str = ""
 
     def __post_init__(self):
-        _values(f"damping of damper {self.name!r}", self.damping, "non-negative")
+        _values(f"damping of damper {self.name!r}", self.damping, "non-negative", "N s/m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,6 +181,10 @@ class Actuator:
     moving: str
     housing: str
     stroke_limit: float | None = None
+
+    def __post_init__(self):
+        if self.stroke_limit is not None:
+            _values("the actuator's stroke limit", self.stroke_limit, "positive", "m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,9 +206,9 @@ class Coil:
     force_constant: object
 
     def __post_init__(self):
-        _values("coil resistance", self.resistance, "positive")
-        _values("coil inductance", self.inductance, "positive")
-        _values("coil force constant", self.force_constant, "positive")
+        _values("coil resistance", self.resistance, "positive", "ohm")
+        _values("coil inductance", self.inductance, "positive", "H")
+        _values("coil force constant", self.force_constant, "positive", "N/A")
 
 
 @dataclass(frozen=True, eq=False)
@@ -329,6 +351,115 @@ class Network:
         return dataclasses.replace(self, springs=keep(self.springs), dampers=keep(self.dampers),
                                    connections=keep(self.connections), **changes)
 
+    # ------------------------------------------------------------ its values
+    def values(self) -> dict:
+        """Every element's value by ``NAME.FIELD``, e.g. ``{"case.m": 0.225, ...}``. [SI]
+
+        Bodies give ``<body>.m`` [kg], springs ``<spring>.k`` [N/m], dampers
+        ``<damper>.b`` [N s/m], the coil ``coil.r_e`` [ohm], ``coil.l_e`` [H]
+        and ``coil.bl`` [N/A], and the actuator ``actuator.stroke_limit`` [m]
+        (when it states one). These are the names ``--set`` and
+        ``lra sweep --param`` accept for any network.
+        """
+        out = {}
+        for kind, items in ELEMENT_FIELDS.items():
+            for e in self._elements(kind):
+                for f, (attr, _) in items.items():
+                    value = getattr(e, attr)
+                    if value is not None:
+                        out[f"{e.name if kind not in SINGLE else kind}.{f}"] = value
+        return out
+
+    def _elements(self, kind):
+        return {"body": self.bodies, "spring": self.springs, "damper": self.dampers,
+                "coil": () if self.coil is None else (self.coil,),
+                "actuator": (self.actuator,)}[kind]
+
+    def value_unit(self, name: str) -> str:
+        """The unit of a value ``NAME.FIELD`` of :meth:`values`.
+
+        Raises
+        ------
+        ValueError
+            If the network has no such value (the message lists them).
+        """
+        return self._locate(name)[2]
+
+    def value_description(self, name: str) -> str:
+        """What a value ``NAME.FIELD`` is, e.g. ``"mass of body 'case'"``."""
+        kind, element, _, attr = self._locate(name)
+        if kind in SINGLE:
+            return f"the {kind}'s {attr.replace('_', ' ')}"
+        return f"{attr} of {kind} {element.name!r}"
+
+    def _locate(self, name):
+        """(kind, element, unit, attribute) of ``NAME.FIELD``."""
+        element, dot, f = str(name).rpartition(".")
+        if dot:
+            for kind, items in ELEMENT_FIELDS.items():
+                if f not in items:
+                    continue
+                for e in self._elements(kind):
+                    if (kind in SINGLE and element == kind) or getattr(e, "name", None) == element:
+                        attr, unit = items[f]
+                        return kind, e, unit, attr
+        known = ", ".join(self.values())
+        raise ValueError(f"network {self.name!r} has no value {name!r}; its values: {known}")
+
+    def with_values(self, changes) -> "Network":
+        """The same network with some element values replaced (arrays make a batch).
+
+        Parameters
+        ----------
+        changes : mapping of str -> float or ndarray
+            ``NAME.FIELD`` (:meth:`values`) -> the new value in SI units.
+
+        Raises
+        ------
+        ValueError
+            For a name the network does not have, or an invalid value (the
+            message names the element and the field).
+        """
+        replaced = {}
+        for name, value in dict(changes).items():
+            kind, element, _, attr = self._locate(name)
+            value = np.asarray(value, dtype=float) if np.ndim(value) else float(value)
+            key = (kind, id(element))
+            base = replaced.get(key, (element, {}))[0]
+            replaced[key] = (base, {**replaced.get(key, (element, {}))[1], attr: value})
+        if not replaced:
+            return self
+        def swap(items, kind):
+            return tuple(dataclasses.replace(e, **replaced[(kind, id(e))][1])
+                         if (kind, id(e)) in replaced else e for e in items)
+        fields = dict(bodies=swap(self.bodies, "body"), springs=swap(self.springs, "spring"),
+                      dampers=swap(self.dampers, "damper"),
+                      actuator=swap((self.actuator,), "actuator")[0])
+        if self.coil is not None:
+            fields["coil"] = swap((self.coil,), "coil")[0]
+        return dataclasses.replace(self, **fields)
+
+    def actuator_natural_frequency(self):
+        """The actuator's own natural frequency, its housing held fixed. [Hz]
+
+        :math:`f_n = \\sqrt{k/m}/2\\pi` of the moving mass on the springs
+        that join it to its housing (the draft's ``f_n``); what a drive's
+        ``ratio`` multiplies.
+
+        Raises
+        ------
+        ValueError
+            If no spring joins the moving mass to its housing.
+        """
+        act = self.actuator
+        k = [s.stiffness for s in self.springs if {s.a, s.b} == {act.moving, act.housing}]
+        if not k:
+            raise ValueError(f"network {self.name!r}: no spring joins the actuator's moving "
+                             f"mass {act.moving!r} to its housing {act.housing!r}, so it has "
+                             f"no natural frequency f_n; give the drive's frequency instead")
+        mass = next(b.mass for b in self.bodies if b.name == act.moving)
+        return np.sqrt(sum(k) / np.asarray(mass, dtype=float)) / (2 * np.pi)
+
     # ----------------------------------------------------------------- names
     @property
     def body_names(self) -> tuple:
@@ -345,9 +476,6 @@ class Network:
         return tuple(names)
 
     # ------------------------------------------------------ second-order form
-    def _body_index(self):
-        return {b.name: k for k, b in enumerate(self.bodies)}
-
     def _batch(self):
         values = [b.mass for b in self.bodies] + [s.stiffness for s in self.springs]
         values += [d.damping for d in self.dampers]
@@ -355,142 +483,123 @@ class Network:
             values += [self.coil.resistance, self.coil.inductance, self.coil.force_constant]
         return np.broadcast_shapes(*(np.shape(v) for v in values))
 
-    def mass_matrix(self) -> np.ndarray:
-        """M, shape ``batch + (n_bodies, n_bodies)``. [kg]"""
+    @cached_property
+    def _stamped(self) -> "_Stamps":
+        return _Stamps(self)
+
+    def _matrix(self, entries) -> np.ndarray:
         nb, batch = len(self.bodies), self._batch()
         out = np.zeros(batch + (nb, nb))
-        for k, b in enumerate(self.bodies):
-            out[..., k, k] = b.mass
+        for i, j, value in entries:
+            out[..., i, j] += value
         return out
 
-    def _incidence_matrix(self, elements, attr):
-        idx, batch = self._body_index(), self._batch()
-        nb = len(self.bodies)
-        out = np.zeros(batch + (nb, nb))
-        for e in elements:
-            value = getattr(e, attr)
-            i = idx[e.a]
-            out[..., i, i] += value
-            if e.b is not None:
-                j = idx[e.b]
-                out[..., j, j] += value
-                out[..., i, j] -= value
-                out[..., j, i] -= value
-        return out
+    def mass_matrix(self) -> np.ndarray:
+        """M, shape ``batch + (n_bodies, n_bodies)``. [kg]"""
+        return self._matrix(self._stamped.mass)
 
     def stiffness_matrix(self) -> np.ndarray:
         """K, shape ``batch + (n_bodies, n_bodies)``. [N/m]"""
-        return self._incidence_matrix(self.springs, "stiffness")
+        return self._matrix(self._stamped.stiffness)
 
     def damping_matrix(self) -> np.ndarray:
         """C, shape ``batch + (n_bodies, n_bodies)``. [N s/m]"""
-        return self._incidence_matrix(self.dampers, "damping")
+        return self._matrix(self._stamped.damping)
 
     def actuator_vector(self) -> np.ndarray:
         """g: where the actuator's force acts, -1 on the moving mass, +1 on the housing."""
-        idx = self._body_index()
         g = np.zeros(len(self.bodies))
-        g[idx[self.actuator.moving]] = -1.0
-        g[idx[self.actuator.housing]] = 1.0
+        for i, c in self._stamped.actuator:
+            g[i] += c
         return g
 
     # ------------------------------------------------------------- assembly
     def system(self) -> LinearSystem:
-        """The network's equations, flows, stores and signals as one system."""
-        idx = self._body_index()
+        """The network's equations, flows, stores and signals as one system.
+
+        Each element has stamped its entries once (:class:`_Stamps`): its
+        rows of M, C and K, its flow or store, its force. The state matrix is
+        the first-order form of those, :math:`\\dot v = M^{-1}(-Kx - Cv + g f)`
+        (M diagonal: one mass per coordinate), and a body's acceleration
+        signal is its row of it.
+        """
+        st = self._stamped
         nb = len(self.bodies)
         electrical_state = self.drive == "voltage"
         n = 2 * nb + (1 if electrical_state else 0)
-        X = {b: 2 * k for b, k in idx.items()}
-        V = {b: 2 * k + 1 for b, k in idx.items()}
+        X = {k: 2 * k for k in range(nb)}
+        V = {k: 2 * k + 1 for k in range(nb)}
         I_STATE, U, DU = 2 * nb, n, n + 1
-        mass = {b.name: b.mass for b in self.bodies}
-        a_entries, b_entries = [], []
-        for b in self.bodies:
-            a_entries.append((X[b.name], V[b.name], 1.0))
-        for elements, coord, attr in ((self.springs, X, "stiffness"),
-                                      (self.dampers, V, "damping")):
-            for e in elements:
-                c = getattr(e, attr)
-                a_entries += [(V[e.a], coord[e.a], -c / mass[e.a])]
-                if e.b is not None:
-                    a_entries += [(V[e.a], coord[e.b], c / mass[e.a]),
-                                  (V[e.b], coord[e.b], -c / mass[e.b]),
-                                  (V[e.b], coord[e.a], c / mass[e.b])]
-        mv, hs = self.actuator.moving, self.actuator.housing
+        nw = n + 2
+        mass = {i: m for i, _, m in st.mass}
+        a_entries = [(X[k], V[k], 1.0) for k in range(nb)]
+        for entries, coord in ((st.stiffness, X), (st.damping, V)):
+            a_entries += [(V[i], coord[j], -c / mass[i]) for i, j, c in entries]
         coil = self.coil
+        b_entries = []
         if self.drive == "force":
             force = [(U, 1.0)]
-            b_entries += [(V[mv], 0, -1.0 / mass[mv]), (V[hs], 0, 1.0 / mass[hs])]
+            b_entries += [(V[i], 0, g / mass[i]) for i, g in st.actuator]
         elif self.drive == "current":
             bl = coil.force_constant
             force = [(U, bl)]
-            b_entries += [(V[mv], 0, -bl / mass[mv]), (V[hs], 0, bl / mass[hs])]
+            b_entries += [(V[i], 0, g * bl / mass[i]) for i, g in st.actuator]
         else:
             bl, r, ind = coil.force_constant, coil.resistance, coil.inductance
             force = [(I_STATE, bl)]
-            a_entries += [(V[mv], I_STATE, -bl / mass[mv]), (V[hs], I_STATE, bl / mass[hs]),
-                          (I_STATE, V[hs], -bl / ind), (I_STATE, V[mv], bl / ind),
-                          (I_STATE, I_STATE, -r / ind)]
+            a_entries += [(V[i], I_STATE, g * bl / mass[i]) for i, g in st.actuator]
+            a_entries += [(I_STATE, V[i], -g * bl / ind) for i, g in reversed(st.actuator)]
+            a_entries += [(I_STATE, I_STATE, -r / ind)]
             b_entries += [(I_STATE, 0, 1.0 / ind)]
-
-        nw = n + 2
-        relative = [(V[hs], 1.0), (V[mv], -1.0)]
 
         def product(left, right, scale=1.0):
             return Terms((nw, nw), tuple((i, j, scale * ci * cj)
                                          for i, ci in left for j, cj in right))
 
-        def rel(e, coord):
-            out = [(coord[e.a], 1.0)]
-            if e.b is not None:
-                out.append((coord[e.b], -1.0))
-            return out
+        def on(coord, rel):
+            return [(coord[i], c) for i, c in rel]
 
+        relative = on(V, [(i, g) for i, g in reversed(st.actuator)])
+        mv, hs = self.actuator.moving, self.actuator.housing
+        idx = st.index
         flows = {"source": product(force, relative),
-                 f"source_to_{mv}": product(force, [(V[mv], -1.0)]),
-                 f"source_to_{hs}": product(force, [(V[hs], 1.0)])}
-        for d in self.dampers:
-            flows[d.name] = product(rel(d, V), rel(d, V), d.damping)
-        elements = {e.name: e for e in self.springs + self.dampers}
-        for c in self.connections:
+                 f"source_to_{mv}": product(force, [(V[idx[mv]], -1.0)]),
+                 f"source_to_{hs}": product(force, [(V[idx[hs]], 1.0)])}
+        for name, rel, b in st.dampers:
+            flows[name] = product(on(V, rel), on(V, rel), b)
+        for name, parts in st.connections:
             entries = []
-            for name in c.elements:
-                e = elements[name]
-                coord, value = (X, e.stiffness) if isinstance(e, Spring) else (V, e.damping)
-                sign = 1.0 if e.a == c.body else -1.0
-                entries += product(rel(e, coord), [(V[c.body], sign)], value).entries
-            flows[c.name] = Terms((nw, nw), tuple(entries))
+            for rel, coord_is_x, value, at, sign in parts:
+                entries += product(on(X if coord_is_x else V, rel), [(V[at], sign)],
+                                   value).entries
+            flows[name] = Terms((nw, nw), tuple(entries))
 
-        stores = {f"kinetic_{b.name}": product([(V[b.name], 1.0)], [(V[b.name], 1.0)],
-                                               0.5 * b.mass) for b in self.bodies}
-        for s in self.springs:
-            stores[f"potential_{s.name}"] = product(rel(s, X), rel(s, X), 0.5 * s.stiffness)
+        stores = {f"kinetic_{b.name}": product([(V[k], 1.0)], [(V[k], 1.0)], 0.5 * b.mass)
+                  for k, b in enumerate(self.bodies)}
+        for name, rel, k in st.springs:
+            stores[f"potential_{name}"] = product(on(X, rel), on(X, rel), 0.5 * k)
 
         signals, units = {}, {}
         a_rows = {}
         for i, j, v in a_entries:
             a_rows.setdefault(i, []).append((j, v))
         b_rows = {i: v for i, _, v in b_entries}
-        for b in self.bodies:
-            signals[f"x_{b.name}"] = [(X[b.name], 1.0)]
-            signals[f"v_{b.name}"] = [(V[b.name], 1.0)]
-            signals[f"a_{b.name}"] = a_rows.get(V[b.name], []) + (
-                [(U, b_rows[V[b.name]])] if V[b.name] in b_rows else [])
+        for k, b in enumerate(self.bodies):
+            signals[f"x_{b.name}"] = [(X[k], 1.0)]
+            signals[f"v_{b.name}"] = [(V[k], 1.0)]
+            signals[f"a_{b.name}"] = a_rows.get(V[k], []) + (
+                [(U, b_rows[V[k]])] if V[k] in b_rows else [])
             units.update({f"x_{b.name}": "m", f"v_{b.name}": "m/s", f"a_{b.name}": "m/s^2"})
-        signals["stroke"] = [(X[mv], 1.0), (X[hs], -1.0)]
+        signals["stroke"] = [(X[idx[mv]], 1.0), (X[idx[hs]], -1.0)]
         signals["force"] = force
         units.update(stroke="m", force="N")
-        for c in self.connections:
+        for name, parts in st.connections:
             # the force the body applies to the connection's elements
             entries = []
-            for name in c.elements:
-                e = elements[name]
-                coord, value = (X, e.stiffness) if isinstance(e, Spring) else (V, e.damping)
-                sign = 1.0 if e.a == c.body else -1.0
-                entries += [(i, sign * value * k) for i, k in rel(e, coord)]
-            signals[f"{c.name}_force"] = entries
-            units[f"{c.name}_force"] = "N"
+            for rel, coord_is_x, value, at, sign in parts:
+                entries += [(i, sign * value * c) for i, c in on(X if coord_is_x else V, rel)]
+            signals[f"{name}_force"] = entries
+            units[f"{name}_force"] = "N"
 
         sources, losses = ("source",), tuple(d.name for d in self.dampers)
         states = [f"{p}_{b.name}" for b in self.bodies for p in ("x", "v")]
@@ -515,10 +624,10 @@ class Network:
 
         resonator = [f"kinetic_{mv}"] + [
             f"potential_{s.name}" for s in self.springs if {s.a, s.b} == {mv, hs}]
-        roles = {"skin": self.skin,
-                 "skin_motion": None if self.skin_motion is None else f"x_{self.skin_motion}",
-                 "moving_motion": f"x_{mv}", "resonator": tuple(resonator),
-                 "moving": mv, "housing": hs, "stroke_limit": self.actuator.stroke_limit}
+        limit = self.actuator.stroke_limit
+        roles = Roles(moving=mv, housing=hs, skin=self.skin, skin_body=self.skin_motion,
+                      resonator=tuple(resonator),
+                      stroke_limit=np.inf if limit is None else limit)
         drive = {"force": "force drive", "current": "current drive",
                  "voltage": "voltage drive"}[self.drive]
         return LinearSystem(
@@ -528,8 +637,51 @@ class Network:
             signals={k: Terms((1, nw), tuple((0, j, c) for j, c in v))
                      for k, v in signals.items()},
             signal_units=units, sources=sources, losses=losses,
-            kinematics=tuple((X[b.name], V[b.name]) for b in self.bodies),
+            kinematics=tuple((X[k], V[k]) for k in range(nb)),
             roles=roles, description=self.description)
+
+
+class _Stamps:
+    """Every element's entries, stamped once, on the bodies' coordinates.
+
+    A spring or damper between coordinates contributes ``value * r r^T`` to K
+    or C, where ``r`` (``rel``) is its relative displacement on the
+    coordinates (+1 at ``a``, -1 at ``b``); its store or flow is the same
+    form on ``x`` or ``v``. The actuator's force acts along ``g`` (-1 on the
+    moving mass, +1 on the housing). The mass matrix is diagonal.
+    """
+
+    def __init__(self, net: "Network"):
+        self.index = {b.name: k for k, b in enumerate(net.bodies)}
+        idx = self.index
+        self.mass = [(k, k, b.mass) for k, b in enumerate(net.bodies)]
+
+        def rel(e):
+            out = [(idx[e.a], 1.0)]
+            if e.b is not None:
+                out.append((idx[e.b], -1.0))
+            return out
+
+        def stamp(rel_, value):
+            return [(i, j, ci * cj * value) for i, ci in rel_ for j, cj in rel_]
+
+        self.springs = [(s.name, rel(s), s.stiffness) for s in net.springs]
+        self.dampers = [(d.name, rel(d), d.damping) for d in net.dampers]
+        self.stiffness = [e for _, r, k in self.springs for e in stamp(r, k)]
+        self.damping = [e for _, r, b in self.dampers for e in stamp(r, b)]
+        act = net.actuator
+        self.actuator = [(idx[act.moving], -1.0), (idx[act.housing], 1.0)]
+        elements = {e.name: e for e in net.springs + net.dampers}
+        self.connections = []
+        for c in net.connections:
+            parts = []
+            for name in c.elements:
+                e = elements[name]
+                is_spring = isinstance(e, Spring)
+                value = e.stiffness if is_spring else e.damping
+                sign = 1.0 if e.a == c.body else -1.0
+                parts.append((rel(e), is_spring, value, idx[c.body], sign))
+            self.connections.append((c.name, parts))
 
 
 def _unique(names, kind):

@@ -41,11 +41,88 @@ dissipation, what a finger absorbs.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
 from .network import Actuator, Body, Coil, Connection, Damper, Network, Spring
 from .parameters import LRAParameters
 
-__all__ = ["NETWORKS", "build", "draft", "kelvin_voigt", "hand", "jig", "adapter",
-           "kelvin_voigt_adapter"]
+__all__ = ["NETWORKS", "Builder", "build", "resolve", "with_actuator", "draft", "kelvin_voigt",
+           "hand", "jig", "adapter", "kelvin_voigt_adapter"]
+
+
+@dataclass(frozen=True, eq=False)
+class Builder:
+    """Parameters -> a network: what every command and sweep builds its model with.
+
+    Attributes
+    ----------
+    name : str
+        The network's name (``draft``, or a file's stem).
+    function : callable
+        ``function(params)`` or ``function(params, drive)`` -> :class:`Network`;
+        ``params`` is an :class:`~lra_lib.parameters.LRAParameters` or a
+        :class:`~lra_lib.parameters.ParameterBatch`.
+    parameters : tuple of str
+        The fields of :class:`~lra_lib.parameters.LRAParameters` the network
+        reads, declared next to its elements (empty for a network of fixed
+        values, such as a file's, whose values are its elements'
+        ``NAME.FIELD``).
+    default_drive : str
+        The drive it has unless one is asked for.
+    source : str
+        Where it comes from: ``"shipped"``, a file's path, or ``"python"``.
+    """
+
+    name: str
+    function: Callable
+    parameters: tuple
+    default_drive: str = "force"
+    source: str = "shipped"
+
+    def __call__(self, params=None, drive: str | None = None) -> Network:
+        """The network for ``params`` (the draft's by default), with ``drive`` or its own."""
+        return self.function(params, self.default_drive if drive is None else drive)
+
+    def network(self, params=None, drive: str | None = None, values=None) -> Network:
+        """The network for ``params``, then with element values ``NAME.FIELD`` replaced."""
+        net = self(params, drive)
+        return net.with_values(values) if values else net
+
+    def natural_frequency(self, params=None, values=None):
+        """The actuator's own f_n, its housing held fixed. [Hz]
+
+        A shipped network's is its parameter ``f_n``; any other network's, or
+        one whose element values are replaced, follows from its moving mass
+        and the springs to its housing.
+        """
+        if "f_n" in self.parameters and not values:
+            return (LRAParameters() if params is None else params).f_n
+        return self.network(params, None, values).actuator_natural_frequency()
+
+    def check_parameter(self, name: str) -> None:
+        """Refuse a parameter this network does not read (the message lists its own).
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not one of :attr:`parameters`.
+        """
+        if name not in self.parameters:
+            own = ", ".join(self.parameters) if self.parameters else "none (its values are " \
+                "its elements', NAME.FIELD)"
+            raise ValueError(f"network {self.name!r} has no parameter {name!r}; its "
+                             f"parameters: {own}")
+
+
+def _shipped(function, groups, default_drive="force"):
+    fields = tuple(f for f in LRAParameters.field_names()
+                   if LRAParameters.describe(f)["group"] in groups)
+    return Builder(function.__name__, lambda params, drive: function(params, drive), fields,
+                   default_drive)
 
 
 def _lra(p, housing):
@@ -195,9 +272,16 @@ def kelvin_voigt_adapter(params=None, drive: str = "force") -> Network:
                          "a Kelvin-Voigt skin on a spring-mass adapter on the case")
 
 
-#: The shipped networks by name.
-NETWORKS = {"draft": draft, "kelvin_voigt": kelvin_voigt, "hand": hand, "jig": jig,
-            "adapter": adapter, "kelvin_voigt_adapter": kelvin_voigt_adapter}
+_PHONE = ("actuator", "case", "skin")
+#: The shipped networks by name, each with the parameters it reads.
+NETWORKS = {
+    "draft": _shipped(draft, _PHONE),
+    "kelvin_voigt": _shipped(kelvin_voigt, _PHONE),
+    "hand": _shipped(hand, _PHONE + ("hand",)),
+    "jig": _shipped(jig, ("actuator", "jig"), "voltage"),
+    "adapter": _shipped(adapter, _PHONE + ("adapter",)),
+    "kelvin_voigt_adapter": _shipped(kelvin_voigt_adapter, _PHONE + ("adapter",)),
+}
 
 
 def build(name: str, params=None, drive: str | None = None) -> Network:
@@ -208,7 +292,85 @@ def build(name: str, params=None, drive: str | None = None) -> Network:
     ValueError
         If ``name`` is not one of :data:`NETWORKS`.
     """
-    if name not in NETWORKS:
-        raise ValueError(f"network must be one of {', '.join(NETWORKS)}, got {name!r}")
-    builder = NETWORKS[name]
-    return builder(params) if drive is None else builder(params, drive)
+    return resolve(name)(params, drive)
+
+
+def resolve(spec) -> Builder:
+    """The builder a network is named by: what every command and sweep accepts.
+
+    Parameters
+    ----------
+    spec : str, Path, Network, Builder or callable
+        A shipped network's name (:data:`NETWORKS`); the path of a TOML
+        network file (:mod:`lra_lib.netfile`); a :class:`Network` (its values
+        fixed, its elements' ``NAME.FIELD`` the parameters); or a function
+        ``params -> Network`` of :class:`~lra_lib.parameters.LRAParameters`.
+
+    Raises
+    ------
+    ValueError
+        For a name that is neither shipped nor a readable file, or a file
+        that does not describe a network (the message says where).
+    """
+    from .netfile import SUFFIX, load_network
+
+    if isinstance(spec, Builder):
+        return spec
+    if isinstance(spec, Network):
+        return _fixed(spec, "python")
+    if isinstance(spec, (str, Path)):
+        text = str(spec)
+        if text in NETWORKS:
+            return NETWORKS[text]
+        if text.endswith(SUFFIX) or Path(text).is_file():
+            return _fixed(load_network(text), text)
+        raise ValueError(f"network must be one of {', '.join(NETWORKS)} or a network file "
+                         f"(.toml), got {text!r}")
+    if callable(spec):
+        def function(params, drive):
+            net = spec(LRAParameters() if params is None else params)
+            if not isinstance(net, Network):
+                raise ValueError(f"the network function {getattr(spec, '__name__', spec)!r} "
+                                 f"returned {type(net).__name__}, not a Network")
+            return net if drive is None else net.with_drive(drive)
+        probe = function(None, None)
+        return Builder(getattr(spec, "__name__", "network"), function,
+                       LRAParameters.field_names(), probe.drive, "python")
+    raise ValueError(f"network must be a shipped name, a .toml file, a Network or a function "
+                     f"params -> Network, got {type(spec).__name__}")
+
+
+def _fixed(net: Network, source: str) -> Builder:
+    def function(params, drive):
+        return net if drive is None or drive == net.drive else net.with_drive(drive)
+    return Builder(net.name, function, (), net.drive, source)
+
+
+def with_actuator(net: Network, params) -> Network:
+    """A network with its actuator's values replaced by an actuator preset's.
+
+    The moving mass takes ``m1``, the spring and the damper between it and its
+    housing ``k1`` and ``b1``, the coil ``r_e``, ``l_e`` and ``bl``, and the
+    actuator its stroke limit: what ``--actuator`` does to a network of one's
+    own.
+
+    Raises
+    ------
+    ValueError
+        If the network has not exactly one spring and one damper between the
+        actuator's moving mass and its housing.
+    """
+    act = net.actuator
+    pair = {act.moving, act.housing}
+    values = {f"{act.moving}.m": params.m1, "actuator.stroke_limit": params.stroke_limit}
+    for kind, items, field, value in (("spring", net.springs, "k", params.k1),
+                                      ("damper", net.dampers, "b", params.b1)):
+        between = [e for e in items if {e.a, e.b} == pair]
+        if len(between) != 1:
+            raise ValueError(f"network {net.name!r}: an actuator preset needs exactly one "
+                             f"{kind} between {act.moving!r} and {act.housing!r}, found "
+                             f"{len(between)}")
+        values[f"{between[0].name}.{field}"] = value
+    if net.coil is not None:
+        values.update({"coil.r_e": params.r_e, "coil.l_e": params.l_e, "coil.bl": params.bl})
+    return net.with_values({k: np.asarray(v, dtype=float)[()] for k, v in values.items()})

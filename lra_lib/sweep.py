@@ -57,22 +57,14 @@ import numpy as np
 import xarray as xr
 
 from . import metrics
-from .checks import (DEFAULT_MEMORY_LIMIT, AccuracyWarning, check_contractive, check_memory,
-                     check_sampling)
-from .drives import DRIVES, make_drive, time_grid
-from .ledger import METHODS as LEDGER_METHODS, ledger_from_moments, window_start
-from .moments import window_moments
-from .networks import NETWORKS, build
+from .checks import DEFAULT_MEMORY_LIMIT, AccuracyWarning, ResultTooLargeError, check_memory
+from .evaluators import METHODS as SWEEP_METHODS
+from .networks import NETWORKS, resolve
 from .parameters import LRAParameters
-from .simulate import discretize
-from .steady import steady_state
 
 __all__ = ["SWEEP_METHODS", "EXPERIMENTS", "DRIVE_DIMENSIONS", "sweep", "draft_study",
            "progress_callback", "sweep_blocks"]
 
-SWEEP_METHODS = LEDGER_METHODS + ("steady",)
-#: Grid points evaluated at once by the steady method (a block of the sweep).
-STEADY_CHUNK = 2**16
 EXPERIMENTS = ("drive", "natural")
 #: How long to wait for a distributed scheduler to answer.
 CONNECT_TIMEOUT = "10s"
@@ -82,82 +74,17 @@ DRIVE_DIMENSIONS = {"frequency": ("drive frequency", "Hz"),
                     "amplitude": ("drive amplitude", "N, A or V")}
 
 
-def _attrs(name, system, method):
-    """``long_name`` and ``units`` of an output variable."""
-    for suffix, unit, text in (("_power", "W", "mean power of"),
-                               ("_energy", "J", "energy over the window of")):
-        if name.endswith(suffix) and name[:-len(suffix)] in system.flows:
-            return {"long_name": f"{text} {name[:-len(suffix)]}", "units": unit}
-    if name.endswith("_amplitude") and name[:-10] in system.signals:
-        return {"long_name": f"amplitude of {name[:-10]}",
-                "units": system.signal_units[name[:-10]]}
-    if name in metrics.FIGURES:
-        text, unit = metrics.FIGURES[name]
-        return {"long_name": text, "units": unit}
-    table = {
-        "peak_stroke": ("peak stroke |x_moving - x_housing|", "m"),
-        "exceeds_stroke_limit": ("peak stroke above the actuator's limit", "1"),
-        "residual": ("residual of the energy balance", "W" if method == "steady" else "J"),
-        "relative_residual": ("|residual| / sources", "-"),
-        "stored_change": ("change of stored energy over the window", "J"),
-        "leak_percent": ("the draft's leak 100 (sources - losses) / sources", "%"),
-    }
-    text, unit = table[name]
-    return {"long_name": text, "units": unit}
+def _validated_columns(grid, sample, check):
+    """The sweep's axes: (dimension, {column: 1-D values}) in order.
 
-
-def _reported_signals(system):
-    """The signals whose amplitudes a sweep reports (velocities follow from them)."""
-    housing = "a_" + system.roles["housing"]
-    return [k for k in system.signals
-            if k.startswith("x_") or k in ("stroke", "force", "current", "voltage", housing)]
-
-
-def _steady_values(system, frequency, amplitude):
-    s = steady_state(system, frequency, amplitude)
-    out = {f"{k}_power": v for k, v in s.flows.items()}
-    out.update({f"{k}_amplitude": s.amplitude(k) for k in _reported_signals(system)})
-    out.update(metrics.figures(s))
-    out["peak_stroke"] = s.amplitudes["stroke"]
-    out["residual"] = s.residual
-    out["relative_residual"] = np.abs(s.residual) / np.abs(s.source_total)
-    return out
-
-
-def _time_values(system, frequency, waveform, amplitude, t, start, method):
-    dt = float(t[1] - t[0])
-    f = np.asarray(frequency)
-    if waveform == "sine":
-        check_sampling(f, dt, "the sweep's sine")       # once, for the highest frequency
-    u = np.empty(f.shape + t.shape)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AccuracyWarning)   # said once above
-        for idx in np.ndindex(f.shape):
-            u[idx] = make_drive(waveform, t, float(f[idx]), amplitude)
-    phi, g0, g1 = discretize(system.a, system.b, dt)
-    check_contractive(phi, system, dt)
-    mom = window_moments(phi, g0, g1, u, start, dt,
-                         peak_weights=system.signal_vectors(["stroke"]))
-    led = ledger_from_moments(system, mom, method, peak_signals=("stroke",))
-    out = {f"{k}_energy": v for k, v in led.flows.items()}
-    out.update({f"{k}_amplitude": led.amplitudes[k] for k in _reported_signals(system)})
-    out.update(metrics.figures(led))
-    out["peak_stroke"] = led.peaks["stroke"]
-    out["stored_change"] = led.stored_change
-    out["residual"] = led.residual
-    out["relative_residual"] = led.relative_residual
-    out["leak_percent"] = led.leak_percent
-    return out
-
-
-def _validated_columns(grid, sample):
-    """The sweep's axes: (dimension, {column: 1-D values}) in order."""
+    ``check(name)`` refuses a dimension the network does not have.
+    """
     axes = []
     if sample:
         columns = {}
         n = None
         for name, vals in dict(sample).items():
-            _check_name(name)
+            check(name)
             arr = _values(name, vals)
             if n is not None and arr.size != n:
                 raise ValueError(f"the sample's columns differ in length ({name}: {arr.size}, "
@@ -168,7 +95,7 @@ def _validated_columns(grid, sample):
             raise ValueError("a sample needs at least one parameter")
         axes.append(("sample", columns))
     for name, vals in dict(grid or {}).items():
-        _check_name(name)
+        check(name)
         if sample and name in axes[0][1]:
             raise ValueError(f"{name} is both sampled and a grid dimension")
         axes.append((name, {name: _values(name, vals)}))
@@ -178,14 +105,6 @@ def _validated_columns(grid, sample):
     if "frequency" in names and "ratio" in names:
         raise ValueError("sweep the drive's frequency or its ratio to f_n, not both")
     return axes
-
-
-def _check_name(name):
-    known = set(LRAParameters.field_names()) | set(DRIVE_DIMENSIONS)
-    if name not in known:
-        raise ValueError(f"cannot sweep {name!r}; dimensions are the parameters "
-                         f"({', '.join(LRAParameters.field_names())}), "
-                         f"{', '.join(DRIVE_DIMENSIONS)}, and network and actuator")
 
 
 def _values(name, vals):
@@ -204,26 +123,6 @@ def _mesh(axes):
     nd = len(axes)
     return {c: v.reshape((1,) * k + (-1,) + (1,) * (nd - k - 1))
             for k, (_, cols) in enumerate(axes) for c, v in cols.items()}
-
-
-def _scale(name, value, amplitude):
-    """A variable at amplitude 1 scaled to ``amplitude``: the model is linear."""
-    if name.endswith(("_power", "_energy")) or name in ("residual", "stored_change"):
-        return value * amplitude**2
-    if name.endswith("_amplitude") or name == "peak_stroke":
-        return value * amplitude
-    return value
-
-
-def _chunks(shape, per_chunk):
-    """Chunk sizes per axis: whole trailing axes, the leading ones split."""
-    chunks, room = [], max(1, int(per_chunk))
-    for n in reversed(shape):
-        size = max(1, min(n, room))
-        chunks.append(size)
-        room = max(1, room // n)
-    return tuple(tuple(min(c, n - lo) for lo in range(0, n, c))
-                 for c, n in zip(reversed(chunks), shape))
 
 
 def progress_callback(total: int, report, prefix: str = "lra-sweep-"):
@@ -253,20 +152,16 @@ def sweep_blocks(ds) -> int:
                if isinstance(k, tuple) and str(k[0]).startswith("lra-sweep-"))
 
 
-class _Evaluator:
+class _Blocks:
     """One block of a sweep: its points evaluated, all variables stacked on a first axis.
 
     Picklable, so that a distributed cluster's workers can run it.
     """
 
-    def __init__(self, axes, chunks, params, network, drive, method, waveform, frequency,
-                 ratio, amplitude, time, names=None):
+    def __init__(self, axes, chunks, setup, evaluator, names=None):
         self.axes, self.chunks = axes, chunks
         self.mesh = _mesh(axes)
-        self.params, self.network, self.drive = params, network, drive
-        self.method, self.waveform = method, waveform
-        self.frequency, self.ratio, self.amplitude = frequency, ratio, amplitude
-        self.time = time                     # (t, start, rows_per_batch) or None
+        self.setup, self.evaluator = setup, evaluator
         self.names = names
 
     def part(self, index):
@@ -281,40 +176,21 @@ class _Evaluator:
         return out, shape
 
     def evaluate(self, part):
-        swept = {k: v for k, v in part.items() if k not in DRIVE_DIMENSIONS}
-        batch = self.params.batch(**swept) if swept else self.params
-        system = build(self.network, batch, self.drive).system()
-        if "frequency" in part:
-            f = part["frequency"]
-        elif self.frequency is not None:
-            f = np.asarray(float(self.frequency))
-        else:
-            f = np.asarray(batch.f_n) * part.get("ratio", 1.0 if self.ratio is None
-                                                  else self.ratio)
-        if self.method == "steady":
-            values = _steady_values(system, f, 1.0)
-        else:
-            t, start, _ = self.time
-            values = _time_values(system, f, self.waveform, 1.0, t, start, self.method)
-        amplitude = part.get("amplitude", self.amplitude)
-        values = {k: _scale(k, v, amplitude) for k, v in values.items()}
-        limit = part.get("stroke_limit", self.params.stroke_limit)
-        values["exceeds_stroke_limit"] = (values["peak_stroke"] > limit).astype(float)
+        """Every variable of the points ``part`` (columns in broadcast shapes)."""
+        system, f = self.setup.system_and_frequency(part)
+        values = self.evaluator.evaluate(system, f)
+        amplitude = part.get("amplitude", self.setup.amplitude)
+        variables = self.evaluator.variables(system)
+        values = {k: v * amplitude ** variables[k].order if variables[k].order else v
+                  for k, v in values.items()}
+        values["exceeds_stroke_limit"] = system.roles.exceeds_stroke(
+            values["peak_stroke"]).astype(float)
         return values
 
     def __call__(self, index):
         part, shape = self.part(index)
-        if self.method == "steady":
-            pieces = [(slice(None), part)]
-        else:
-            rows = self.time[2]
-            pieces = []
-            for lo in range(0, shape[0], rows):
-                sl = slice(lo, min(lo + rows, shape[0]))
-                pieces.append((sl, {k: (v[sl] if v.shape[0] > 1 else v)
-                                    for k, v in part.items()}))
         out = np.empty((len(self.names),) + shape)
-        for sl, piece in pieces:
+        for sl, piece in self.evaluator.pieces(part, shape):
             values = self.evaluate(piece)
             for k, name in enumerate(self.names):
                 target = out[k][sl]
@@ -323,6 +199,59 @@ class _Evaluator:
                     raise ValueError(f"the sweep's {name} is not finite in double precision "
                                      f"at some points: a swept value is too extreme")
         return out
+
+
+class _Setup:
+    """What a sweep builds at each point: the builder, the values not swept, the drive.
+
+    Splits a block's columns into the builder's parameters, element values
+    ``NAME.FIELD`` and the drive's dimensions, and returns the batch of
+    systems with the drive frequency at every point.
+    """
+
+    def __init__(self, builder, params, values, drive, frequency, ratio, amplitude):
+        self.builder, self.params, self.values = builder, params, dict(values or {})
+        self.drive, self.frequency, self.ratio = drive, frequency, ratio
+        self.amplitude = amplitude
+
+    def check(self, name):
+        """Refuse a dimension that is neither the builder's nor the network's."""
+        if name in DRIVE_DIMENSIONS:
+            return
+        try:
+            if "." in name:
+                self.builder.network(self.params, self.drive).value_unit(name)
+            else:
+                self.builder.check_parameter(name)
+        except ValueError as exc:
+            raise ValueError(f"cannot sweep {name!r}: {exc}; or sweep the drive's "
+                             f"{', '.join(DRIVE_DIMENSIONS)}, or network and actuator by "
+                             f"name") from None
+
+    def coordinate_attrs(self, name) -> dict:
+        if name in DRIVE_DIMENSIONS:
+            long_name, unit = DRIVE_DIMENSIONS[name]
+        elif "." in name:
+            net = self.builder.network(self.params, self.drive)
+            long_name, unit = net.value_description(name), net.value_unit(name)
+        else:
+            meta = LRAParameters.describe(name)
+            long_name, unit = meta["description"], meta["unit"]
+        return {"long_name": long_name, "units": unit}
+
+    def system_and_frequency(self, part):
+        params = {k: v for k, v in part.items() if k not in DRIVE_DIMENSIONS and "." not in k}
+        values = {**self.values, **{k: v for k, v in part.items() if "." in k}}
+        batch = self.params.batch(**params) if params else self.params
+        system = self.builder.network(batch, self.drive, values).system()
+        if "frequency" in part:
+            f = part["frequency"]
+        elif self.frequency is not None:
+            f = np.asarray(float(self.frequency))
+        else:
+            f = np.asarray(self.builder.natural_frequency(batch, values)) * part.get(
+                "ratio", 1.0 if self.ratio is None else self.ratio)
+        return system, f
 
 
 def _client(scheduler):
@@ -358,42 +287,54 @@ def _compute(arr, name, n_blocks, scheduler, workers, progress):
             client.close()
 
 
-def sweep(grid=None, params: LRAParameters | None = None, network: str = "draft",
-          drive: str = "force", amplitude: float = 1.0, method: str = "steady",
+def sweep(grid=None, params: LRAParameters | None = None, network="draft",
+          drive: str | None = None, amplitude: float = 1.0, method: str = "steady",
           waveform: str = "sine", frequency: float | None = None, ratio: float | None = None,
           cycles: float = 400, dt: float = 1.0e-4, window: float = 0.25,
           rows_per_batch: int = 10, progress=None, memory_limit: float | None = None, *,
           sample=None, variables=None, chunk_points: int | None = None, scheduler=None,
-          compute: bool = True, workers: int | None = None) -> xr.Dataset:
+          compute: bool = True, workers: int | None = None, evaluator=None,
+          values=None) -> xr.Dataset:
     """Evaluate a network over a grid (or a sample) of parameters and drives.
+
+    A sweep is three parts: the network's builder (``network``: parameters ->
+    network), a grid or a sample, and an evaluator (``method``, or an
+    ``evaluator`` of :mod:`lra_lib.evaluators`), which owns its variables.
 
     Parameters
     ----------
     grid : dict of str -> array_like, optional
-        Dimension name -> values, in order: fields of ``params``,
-        ``"frequency"`` [Hz] or ``"ratio"`` (frequency / f_n),
-        ``"amplitude"`` (the drive's, in its unit), and ``"network"`` or
-        ``"actuator"`` (names, :data:`lra_lib.networks.NETWORKS`,
-        :data:`lra_lib.actuators.ACTUATORS`). :func:`lra_lib.grids.parse_values`
-        reads them from text.
+        Dimension name -> values, in order: the network's parameters (a
+        shipped network's fields of ``params``, e.g. ``zeta``), any element
+        value ``NAME.FIELD`` of the network (``case.m``, ``skin_damper.b``,
+        :meth:`lra_lib.network.Network.values`), ``"frequency"`` [Hz] or
+        ``"ratio"`` (frequency / f_n), ``"amplitude"`` (the drive's, in its
+        unit), and ``"network"`` or ``"actuator"`` (names,
+        :data:`lra_lib.networks.NETWORKS`, :data:`lra_lib.actuators.ACTUATORS`).
+        :func:`lra_lib.grids.parse_values` reads them from text.
     params : LRAParameters, optional
         The values of everything not swept; the draft's by default.
-    network : str
-        A shipped network, unless ``network`` is a dimension.
-    drive : str
-        ``"force"``, ``"current"`` or ``"voltage"``.
+    network : str, Path, Network, Builder or callable
+        A shipped network's name, a TOML network file, a
+        :class:`~lra_lib.network.Network`, or a function ``params -> Network``
+        (:func:`lra_lib.networks.resolve`), unless ``network`` is a dimension.
+    drive : str, optional
+        ``"force"``, ``"current"`` or ``"voltage"``; the network's own by
+        default (force for the shipped phones, voltage for the jig and for a
+        file with a coil).
     amplitude : float
         The drive's amplitude, in its unit (N, A or V).
     method : str
-        ``"steady"``, ``"exact"`` or ``"trapezoid"``.
+        ``"steady"``, ``"exact"`` or ``"trapezoid"``: the evaluator, unless
+        ``evaluator`` is given.
     waveform : str
         ``"sine"`` or ``"pulse"`` (Listing 1's pulse train; time domain only).
     frequency, ratio : float, optional
         The drive frequency [Hz] or its ratio to f_n, when neither is a
         dimension; ``ratio=1`` by default.
     cycles, dt, window : float
-        Time domain: run length in cycles of the base ``params.f_n`` [-],
-        time step [s], and the final fraction of the run the ledger covers [-].
+        Time domain: run length in cycles of the base f_n [-], time step [s],
+        and the final fraction of the run the ledger covers [-].
     rows_per_batch : int
         Time domain: values of the first dimension simulated at once.
     progress : callable, optional
@@ -421,6 +362,12 @@ def sweep(grid=None, params: LRAParameters | None = None, network: str = "draft"
         block by block (:func:`lra_lib.io.save_dataset`).
     workers : int, optional
         Threads of the local scheduler; all cores by default.
+    evaluator : SteadyEvaluator or LedgerEvaluator, optional
+        What to compute at each point (:mod:`lra_lib.evaluators`); by
+        default the one ``method`` names.
+    values : dict of str -> float, optional
+        Element values ``NAME.FIELD`` that hold at every point (as
+        ``--set case.m=0.3``).
 
     Returns
     -------
@@ -440,15 +387,17 @@ def sweep(grid=None, params: LRAParameters | None = None, network: str = "draft"
         undefined (a lossless system's ee) are NaN, with an
         :class:`~lra_lib.checks.AccuracyWarning`.
     """
+    from .evaluators import evaluator as from_method
+
     params = LRAParameters() if params is None else params
+    if evaluator is None:
+        evaluator = from_method(method, waveform, cycles, dt, window, rows_per_batch)
     grid = dict(grid or {})
     categories = [(k, grid.pop(k)) for k in list(grid) if k in ("network", "actuator")]
-    common = dict(drive=drive, amplitude=amplitude, method=method, waveform=waveform,
-                  frequency=frequency, ratio=ratio, cycles=cycles, dt=dt, window=window,
-                  rows_per_batch=rows_per_batch, progress=progress,
-                  memory_limit=memory_limit, sample=sample, variables=variables,
-                  chunk_points=chunk_points, scheduler=scheduler, compute=compute,
-                  workers=workers)
+    common = dict(drive=drive, amplitude=amplitude, evaluator=evaluator, frequency=frequency,
+                  ratio=ratio, progress=progress, memory_limit=memory_limit, sample=sample,
+                  variables=variables, chunk_points=chunk_points, scheduler=scheduler,
+                  compute=compute, workers=workers, values=values)
     if categories:
         return _categorical(categories, grid, params, network, common)
     return _numeric(grid, params, network, **common)
@@ -469,7 +418,8 @@ def _categorical(categories, grid, params, network, common):
     parts = []
     for n in names:
         p, net = (params, n) if dim == "network" else (actuator(n, params), network)
-        parts.append(sweep({**rest, **grid}, p, net, **common))
+        parts.append(_numeric({**rest, **grid}, p, net, **common) if not rest else
+                     _categorical(list(rest.items()), grid, p, net, common))
     every = list(dict.fromkeys(v for part in parts for v in part.data_vars))
     filled = []
     for part in parts:
@@ -486,19 +436,21 @@ def _categorical(categories, grid, params, network, common):
     return out.transpose(dim, ...)
 
 
-def _numeric(grid, params, network, drive, amplitude, method, waveform, frequency, ratio,
-             cycles, dt, window, rows_per_batch, progress, memory_limit, sample, variables,
-             chunk_points, scheduler, compute, workers):
-    axes = _validated_columns(grid, sample)
-    if network not in NETWORKS:
-        raise ValueError(f"network must be one of {', '.join(NETWORKS)}, got {network!r}")
-    if method not in SWEEP_METHODS:
-        raise ValueError(f"method must be one of {', '.join(SWEEP_METHODS)}, got {method!r}")
-    if waveform not in DRIVES:
-        raise ValueError(f"waveform must be one of {', '.join(DRIVES)}, got {waveform!r}")
-    if method == "steady" and waveform != "sine":
-        raise ValueError("method 'steady' needs the sine waveform (a steady state of one "
-                         "frequency)")
+def _positive_int(name, value, optional=False):
+    if optional and value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, ratio, progress,
+             memory_limit, sample, variables, chunk_points, scheduler, compute, workers,
+             values):
+    builder = resolve(network)
+    drive = builder.default_drive if drive is None else drive
+    setup = _Setup(builder, params, values, drive, frequency, ratio, amplitude)
+    axes = _validated_columns(grid, sample, setup.check)
     if not (np.isfinite(amplitude) and amplitude > 0):
         raise ValueError(f"amplitude must be finite and > 0, got {amplitude!r}")
     if frequency is not None and ratio is not None:
@@ -506,36 +458,34 @@ def _numeric(grid, params, network, drive, amplitude, method, waveform, frequenc
     columns = {c for _, cols in axes for c in cols}
     if ({"frequency", "ratio"} & columns) and (frequency is not None or ratio is not None):
         raise ValueError("the drive's frequency is a dimension; do not also give it")
-    if isinstance(rows_per_batch, bool) or not isinstance(rows_per_batch, (int, np.integer)) \
-            or rows_per_batch < 1:
-        raise ValueError(f"rows_per_batch must be an integer >= 1, got {rows_per_batch!r}")
-    if chunk_points is not None and (isinstance(chunk_points, bool) or not isinstance(
-            chunk_points, (int, np.integer)) or chunk_points < 1):
-        raise ValueError(f"chunk_points must be an integer >= 1, got {chunk_points!r}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(
-            workers, (int, np.integer)) or workers < 1):
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-    # every swept value valid, before anything runs (the batch checks each field)
-    swept = {c: v for c, v in _mesh(axes).items() if c not in DRIVE_DIMENSIONS}
+    chunk_points = _positive_int("chunk_points", chunk_points, optional=True)
+    workers = _positive_int("workers", workers, optional=True)
+    # every swept value valid, before anything runs (the batch and the elements check each)
+    mesh = _mesh(axes)
+    swept = {c: v for c, v in mesh.items() if c not in DRIVE_DIMENSIONS and "." not in c}
     if swept:
         params.batch(**swept)
-    time = None
-    if method != "steady":
-        if not (np.isfinite(cycles) and cycles > 0):
-            raise ValueError(f"cycles must be finite and > 0, got {cycles!r}")
-        t = time_grid(cycles / params.f_n, dt)
-        time = (t, window_start(len(t), window), int(rows_per_batch))
+    elements = {c: v for c, v in mesh.items() if "." in c}
+    base = builder.network(params, drive, setup.values)
+    if elements:
+        base.with_values(elements)
+    evaluator = evaluator.prepare(builder.natural_frequency(params, setup.values))
     shape = tuple(len(next(iter(cols.values()))) for _, cols in axes)
     dims = tuple(d for d, _ in axes)
     points = int(np.prod(shape))
 
     # the variables, from one point
-    first = {c: v[(0,) * v.ndim].reshape((1,) * v.ndim) for c, v in _mesh(axes).items()}
-    probe_eval = _Evaluator(axes, tuple((1,) for _ in shape), params, network, drive, method,
-                            waveform, frequency, ratio, amplitude, time)
+    first = {c: v[(0,) * v.ndim].reshape((1,) * v.ndim) for c, v in mesh.items()}
+    probe_blocks = _Blocks(axes, tuple((1,) for _ in shape), setup, evaluator)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AccuracyWarning)
-        probe = probe_eval.evaluate(first)
+        probe = probe_blocks.evaluate(first)
+    system = base.system()
+    declared = evaluator.variables(system)
+    undeclared = [k for k in probe if k not in declared]
+    if undeclared:
+        raise RuntimeError(f"the evaluator returned variables it does not declare: "
+                           f"{', '.join(undeclared)}")
     names = list(probe)
     if variables is not None:
         variables = [variables] if isinstance(variables, str) else list(variables)
@@ -547,81 +497,60 @@ def _numeric(grid, params, network, drive, amplitude, method, waveform, frequenc
 
     # memory: the result (when computed), and the blocks in flight
     workers = workers or os.cpu_count() or 1
-    n_states = build(network, params, drive).system().n_states
-    # a block's working set per point: its variables twice (evaluated, stacked) and
-    # the phasor solve's temporaries (measured: about 400 B for the draft's network)
-    per_point = 8.0 * (2 * len(probe) + 8 * (n_states + 2))
     limit = DEFAULT_MEMORY_LIMIT if memory_limit is None else float(memory_limit)
     if compute:
         check_memory(points * len(names) * 8.0,
                      f"the result of a sweep of {points:,} points ({len(names)} variables; "
                      f"pass compute=False, or lra sweep --out FILE.nc, to write it block by "
-                     f"block, or choose fewer variables)", limit)
-    if method == "steady":
-        per_chunk = chunk_points or STEADY_CHUNK
-        per_chunk = int(max(1, min(per_chunk, limit / (2 * workers * per_point))))
-        chunks = _chunks(shape, per_chunk)
-    else:
-        chunks = ((tuple(min(rows_per_batch, shape[0] - lo)
-                         for lo in range(0, shape[0], rows_per_batch)),)
-                  + tuple((n,) for n in shape[1:]))
-        block_points = rows_per_batch * int(np.prod(shape[1:]))
-        check_memory(workers * block_points * 8.0 * (len(time[0]) + 4 * len(probe)),
-                     f"the time-domain blocks of a sweep of {points:,} points "
-                     f"({rows_per_batch} rows at once on {workers} threads; lower "
-                     f"rows_per_batch)", limit)
-    evaluator = _Evaluator(axes, chunks, params, network, drive, method, waveform, frequency,
-                           ratio, amplitude, time, names)
+                     f"block, or choose fewer variables)", limit, ResultTooLargeError)
+    chunks = evaluator.chunks(shape, limit, workers, len(probe), system, chunk_points)
+    blocks = _Blocks(axes, chunks, setup, evaluator, names)
 
     import dask.array as da
     from dask.base import tokenize
     from dask.highlevelgraph import HighLevelGraph
 
-    token = tokenize(axes, params, network, drive, method, waveform, frequency, ratio,
-                     amplitude, cycles, dt, window, rows_per_batch, names, chunks)
+    token = tokenize(axes, params, builder.name, builder.source, sorted(setup.values.items()),
+                     drive, evaluator, frequency, ratio, amplitude, names, chunks)
     name = f"lra-sweep-{token}"
-    layer = {(name, 0) + idx: (evaluator, idx)
+    layer = {(name, 0) + idx: (blocks, idx)
              for idx in itertools.product(*(range(len(c)) for c in chunks))}
     graph = HighLevelGraph.from_collections(name, layer, dependencies=())
     arr = da.Array(graph, name, ((len(names),),) + chunks, dtype=float)
     if compute or scheduler is not None:
-        values = _compute(arr, name, len(layer), scheduler, workers, progress)
+        out_values = _compute(arr, name, len(layer), scheduler, workers, progress)
     else:
-        values = arr
+        out_values = arr
 
-    system = build(network, params, drive).system()
     coords = {}
     for d, cols in axes:
         if d == "sample":
             coords["sample"] = ("sample", np.arange(shape[0]), {"long_name": "sample point",
                                                                  "units": "1"})
         for c, v in cols.items():
-            if c in DRIVE_DIMENSIONS:
-                long_name, unit = DRIVE_DIMENSIONS[c]
-            else:
-                meta = LRAParameters.describe(c)
-                long_name, unit = meta["description"], meta["unit"]
-            coords[c] = (d, v, {"long_name": long_name, "units": unit})
+            coords[c] = (d, v, setup.coordinate_attrs(c))
     data = {}
     for k, v in enumerate(names):
-        if v == "exceeds_stroke_limit":
-            attrs = _attrs(v, system, method)
-            data[v] = (dims, values[k] > 0.5, attrs)
-        else:
-            data[v] = (dims, values[k], _attrs(v, system, method))
+        attrs = {"long_name": declared[v].long_name, "units": declared[v].units}
+        data[v] = (dims, out_values[k] > 0.5 if v == "exceeds_stroke_limit" else out_values[k],
+                   attrs)
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(network=network, drive=drive, amplitude=float(amplitude),
-                    amplitude_units=system.input_unit, method=method,
-                    waveform=waveform, system=system.name,
+    ds.attrs.update(network=builder.name, drive=drive, amplitude=float(amplitude),
+                    amplitude_units=system.input_unit, **evaluator.attrs(), system=system.name,
                     **({"frequency": float(frequency)} if frequency is not None else {}),
                     **({"ratio": float(ratio)} if ratio is not None else {}))
-    if method != "steady":
-        t = time[0]
-        ds.attrs.update(cycles=float(cycles), dt=float(dt), window=float(window),
-                        window_duration=float((len(t) - 1 - time[1]) * dt))
-    for pname, value in params.as_dict().items():
+    if builder.source != "shipped":
+        ds.attrs["network_source"] = builder.source
+    for pname in builder.parameters:
         if pname not in columns:
-            ds.attrs[f"param_{pname}"] = value
+            ds.attrs[f"param_{pname}"] = getattr(params, pname)
+    for vname, value in setup.values.items():
+        if vname not in columns:
+            ds.attrs[f"value_{vname}"] = float(value)
+    if not builder.parameters:
+        for vname, value in base.values().items():
+            if vname not in columns and vname not in setup.values:
+                ds.attrs[f"value_{vname}"] = float(value)
     if compute or scheduler is not None:
         undefined = sorted(v for v in set(metrics.FIGURES) & set(names)
                            if np.isnan(ds[v].values).any())

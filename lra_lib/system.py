@@ -31,16 +31,128 @@ which network a system came from.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Mapping
 
 import numpy as np
 
-__all__ = ["Terms", "LinearSystem", "INPUT_UNITS", "FlowBalance"]
+__all__ = ["Terms", "LinearSystem", "Roles", "INPUT_UNITS", "FlowBalance"]
 
 #: The inputs a system can have, and their units.
 INPUT_UNITS = {"force": "N", "current": "A", "voltage": "V"}
+
+
+@dataclass(frozen=True, eq=False)
+class Roles:
+    """What the metrics need to know of a system's elements, by name.
+
+    Attributes
+    ----------
+    moving, housing : str
+        The bodies of the actuator's moving mass and of its housing.
+    skin : tuple of str
+        The loss flows the skin absorbs (what ``ee`` counts); empty for a
+        model without skin (the ``jig``).
+    skin_body : str or None
+        The body whose motion is compared with perception thresholds and
+        called the skin's displacement; None without skin.
+    resonator : tuple of str
+        The stores of the actuator's own mass and spring (what recognises
+        its mode).
+    stroke_limit : float or ndarray
+        The largest stroke the actuator allows, ``inf`` where it states
+        none: the one place a stroke is flagged (:meth:`exceeds_stroke`). [m]
+    """
+
+    moving: str
+    housing: str
+    skin: tuple = ()
+    skin_body: str | None = None
+    resonator: tuple = ()
+    stroke_limit: object = np.inf
+
+    @staticmethod
+    def displacement(body: str) -> str:
+        """The signal of a body's displacement, ``x_<body>``. [m]"""
+        return f"x_{body}"
+
+    @staticmethod
+    def velocity(body: str) -> str:
+        """The signal of a body's velocity, ``v_<body>``. [m/s]"""
+        return f"v_{body}"
+
+    @staticmethod
+    def acceleration(body: str) -> str:
+        """The signal of a body's acceleration, ``a_<body>``. [m/s^2]"""
+        return f"a_{body}"
+
+    @property
+    def has_skin(self) -> bool:
+        """Whether the model has a skin (flows to count and a body to read)."""
+        return bool(self.skin)
+
+    def _skin(self) -> str:
+        if self.skin_body is None:
+            raise ValueError("this model has no skin")
+        return self.skin_body
+
+    @property
+    def skin_displacement(self) -> str:
+        """The signal of the skin's displacement. Raises ValueError without skin."""
+        return self.displacement(self._skin())
+
+    @property
+    def skin_velocity(self) -> str:
+        """The signal of the skin's velocity. Raises ValueError without skin."""
+        return self.velocity(self._skin())
+
+    @property
+    def moving_displacement(self) -> str:
+        """The signal of the moving mass's displacement."""
+        return self.displacement(self.moving)
+
+    @property
+    def housing_acceleration(self) -> str:
+        """The signal of the housing's acceleration (a datasheet's figure, on a jig)."""
+        return self.acceleration(self.housing)
+
+    def exceeds_stroke(self, stroke):
+        """Whether a stroke (a peak, or a sinusoid's amplitude) exceeds the limit. [bool]"""
+        return np.asarray(stroke) > np.asarray(self.stroke_limit)
+
+    def select(self, index, batch_shape: tuple) -> "Roles":
+        """The same roles for the batch elements ``index``."""
+        limit = self.stroke_limit
+        if np.ndim(limit):
+            limit = np.broadcast_to(limit, batch_shape)[index]
+        return dataclasses.replace(self, stroke_limit=limit)
+
+    # the dict these roles replaced, read by name: kept for scripts that use it
+    _LEGACY = {"skin": "skin", "resonator": "resonator", "moving": "moving",
+               "housing": "housing", "stroke_limit": "stroke_limit"}
+
+    def __getitem__(self, key):
+        import warnings
+
+        warnings.warn("system.roles[...] is deprecated: use its attributes (roles.skin_body, "
+                      "roles.skin_displacement, roles.stroke_limit, ...)", DeprecationWarning,
+                      stacklevel=2)
+        if key == "skin_motion":
+            return None if self.skin_body is None else self.displacement(self.skin_body)
+        if key == "moving_motion":
+            return self.moving_displacement
+        if key in self._LEGACY:
+            return getattr(self, self._LEGACY[key])
+        raise KeyError(key)
+
+    def get(self, key, default=None):
+        """Deprecated dict-style access (see :meth:`__getitem__`)."""
+        try:
+            return self[key]
+        except KeyError:
+            return default
 
 
 class FlowBalance:
@@ -186,11 +298,10 @@ class LinearSystem:
         Pairs ``(position, velocity)`` of state indices with
         ``d position/dt = velocity`` exactly (the steady state eliminates
         them); may be empty.
-    roles : dict
-        What the metrics need to know (:mod:`lra_lib.metrics`): ``"skin"``,
-        the loss flows a finger absorbs; ``"skin_motion"``, the signal of the
-        skin's displacement; ``"moving_motion"``, the moving mass's;
-        ``"resonator"``, the stores of the actuator's own mass and spring.
+    roles : Roles
+        What the metrics need to know (:mod:`lra_lib.metrics`): the skin's
+        flows and body, the actuator's bodies, the stores of its own mass and
+        spring, its stroke limit.
     description : str
         A sentence on the model.
     """
@@ -208,7 +319,7 @@ class LinearSystem:
     sources: tuple = ()
     losses: tuple = ()
     kinematics: tuple = ()
-    roles: Mapping = field(default_factory=dict)
+    roles: Roles | None = None
     description: str = ""
 
     def __post_init__(self):
@@ -332,7 +443,9 @@ class LinearSystem:
             stores={k: sel(t) for k, t in self.stores.items()},
             signals={k: sel(t) for k, t in self.signals.items()},
             signal_units=self.signal_units, sources=self.sources, losses=self.losses,
-            kinematics=self.kinematics, roles=self.roles, description=self.description)
+            kinematics=self.kinematics,
+            roles=None if self.roles is None else self.roles.select(index, batch),
+            description=self.description)
 
     def to_control(self):
         """The system as a ``control.StateSpace`` whose outputs are its states.

@@ -139,7 +139,7 @@ def test_actuator_option_on_other_commands(capsys):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["jig", "--network", "hand"], "lra jig always uses the jig network"),
+    (["jig", "--network", "hand"], "unrecognized arguments: --network"),
     (["jig", "--voltage", "0"], "must be > 0"),
     (["jig", "--actuator", "erm"], "invalid choice"),
 ])

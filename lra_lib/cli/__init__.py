@@ -1,0 +1,156 @@
+"""The ``lra`` command: the library's studies from the shell.
+
+One module per subcommand (``modes``, ``steady``, ``simulate``, ``burst``,
+``sweep``, ``plot``, ``jig``, ``sensitivity``, ``bench``), each with
+``add(subparsers)`` and ``run(args, setup)``; :mod:`.common` holds what they
+share and :mod:`.output` how results are printed. Building the parser
+imports nothing heavier than NumPy: a subcommand imports what it computes
+with when it runs.
+
+Every subcommand that builds a model accepts ``--network NAME`` (a shipped
+network, ``draft`` by default, or a network file ``FILE.toml``),
+``--set NAME=VALUE`` (repeatable: a shipped network's parameter, or any
+element's value ``NAME.FIELD``, in SI units), ``--zeta Z`` and ``--json``
+(one JSON object on stdout). The drive is chosen by its amplitude:
+``--force N``, ``--current A`` or ``--voltage V``. A bad argument exits with
+status 2 and one line on stderr.
+
+JSON keys are the library's names with their unit as a suffix
+(``source_power_w``, ``x_skin_amplitude_m``).
+
+Examples
+--------
+::
+
+    lra modes --json
+    lra steady --zeta 0.01 --ratio 1.0 --json
+    lra steady --network kelvin_voigt --voltage 2 --set r_e=12 --json
+    lra steady --network examples/wrist.toml --set wrist.m=0.1 --json
+    lra simulate --zeta 1 --waveform pulse --method trapezoid --json
+    lra burst --cycles 4 --brake 2 --voltage 2 --json
+    lra sweep --waveform pulse --method exact --out sweep.nc
+    lra plot sweep.nc --quantity leak_percent --out leak.png
+    lra sweep --method steady --param m2=0.10:0.45:8 --param zeta=geom:0.01:1:10 \\
+        --param ratio=0.9:1.1:41 --voltage 2 --out cube.nc
+    lra sweep --network examples/wrist.toml --param wrist.m=0.02:0.2:10 --out wrist.nc
+    lra sensitivity --case draft --json
+    lra jig --actuator g1040003d --voltage 2.5 --json
+    lra bench --json
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+import warnings
+
+from .common import Parser, UsageError
+
+__all__ = ["main", "COMMANDS", "build_parser", "parse_overrides"]
+
+#: The subcommands, each a module of this package.
+COMMANDS = ("modes", "steady", "simulate", "burst", "sweep", "jig", "plot", "sensitivity",
+            "bench")
+#: Commands whose result carries the model's ``params`` in its JSON.
+_WITH_PARAMS = ("modes", "steady", "simulate", "burst", "sweep", "jig", "sensitivity")
+
+
+def _module(name):
+    return importlib.import_module(f".{name}", __name__)
+
+
+def build_parser() -> Parser:
+    """The ``lra`` argument parser, every subcommand's options."""
+    parser = Parser(prog="lra", description="Energy flows of a linear resonant "
+                    "actuator held in the hand (lra_lib).")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    for name in COMMANDS:
+        _module(name).add(sub)
+    return parser
+
+
+def parse_overrides(items, zeta=None, actuator_name: str = "draft"):
+    """Deprecated: the draft network's parameters from ``--set`` strings and ``--zeta``.
+
+    Use :func:`lra_lib.parameters.LRAParameters.from_overrides` (or
+    :func:`lra_lib.actuators.actuator` for a preset).
+    """
+    from ..actuators import actuator
+    from ..parameters import LRAParameters
+
+    warnings.warn("lra_lib.cli.parse_overrides is deprecated: use "
+                  "LRAParameters.from_overrides", DeprecationWarning, stacklevel=2)
+    try:
+        params = LRAParameters.from_overrides(items, actuator(actuator_name))
+        return params if zeta is None else params.replace(zeta=zeta)
+    except ValueError as exc:
+        raise ValueError(f"--set: {exc}") from None
+
+
+def _error(message) -> int:
+    print("lra: error: " + " ".join(str(message).split()), file=sys.stderr)
+    return 2
+
+
+def main(argv=None) -> int:
+    """Run the ``lra`` command; returns the exit status.
+
+    Every failure is one line on stderr and status 2; a result that is
+    legitimate but limited is printed with its warnings (each on stderr, and
+    listed under ``warnings`` in the JSON).
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:          # a usage error (2) or --help (0), already printed
+        return int(exc.code or 0)
+    command = _module(args.command)
+    import numpy as np
+
+    from ..checks import AccuracyWarning
+    from .common import setup_of
+    from .output import first_not_finite, jsonable, print_human
+
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", AccuracyWarning)
+            setup = setup_of(args, getattr(command, "NETWORK", None)) \
+                if hasattr(args, "set") else None
+            result = command.run(args, setup)
+    except (UsageError, ValueError, OSError, KeyError) as exc:
+        return _error(exc.args[0] if isinstance(exc, KeyError) and exc.args else exc)
+    except (ArithmeticError, np.linalg.LinAlgError) as exc:
+        return _error(f"the computation failed in double precision ({type(exc).__name__}: "
+                      f"{exc}); a parameter or amplitude is too extreme")
+    except MemoryError:
+        return _error("not enough memory for this request; make the grid or the run smaller")
+    bad = first_not_finite(result)
+    if bad is not None:
+        return _error(f"{bad} is not finite in double precision: a parameter or amplitude "
+                      f"is too extreme")
+    result = jsonable(result)
+    notes = list(dict.fromkeys(str(w.message) for w in caught
+                               if issubclass(w.category, AccuracyWarning)))
+    for note in notes:
+        print(f"lra: warning: {note}", file=sys.stderr)
+    try:
+        if args.json:
+            if args.command in _WITH_PARAMS and setup is not None:
+                # every value the result used, SI: enough to reproduce it
+                result.setdefault("params", setup.params_json())
+            print(json.dumps({**result, "warnings": notes}, allow_nan=False))
+        else:
+            print_human(result)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # the reader stopped early (``lra modes | head -1``): say so once, quietly exit
+        sys.stdout = None
+        return _error("the output was closed before it was all written")
+    except OSError as exc:
+        return _error(f"cannot write the output: {exc.strerror or exc}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

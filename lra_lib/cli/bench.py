@@ -1,0 +1,44 @@
+"""``lra bench``: the draft's study timed by its own method and by the library."""
+
+from __future__ import annotations
+
+from .common import add_common, count, positive, say
+from .sweep import EXPERIMENTS
+
+HELP = "time the draft's study by its own method and by the library"
+
+
+def add(sub):
+    p = sub.add_parser("bench", help=HELP, description=HELP + ".")
+    add_common(p, network=False, actuator=False)
+    p.add_argument("--npar", type=count, default=10, help="grid size per axis (default 10)")
+    p.add_argument("--cycles", type=positive, default=400.0,
+                   help="run length in cycles of f_n (default 400)")
+    p.add_argument("--experiment", choices=EXPERIMENTS, default="natural",
+                   help="the draft's experiment (default: natural, as its Listing 1)")
+    p.add_argument("--steady-grid", type=count, default=1000,
+                   help="size per axis of the steady-state sweep timed as well (default 1000)")
+    p.add_argument("--sweeps", action="store_true",
+                   help="also time design-space sweeps: steady-state points per second on a "
+                        "6-parameter grid, a --large-points grid in bounded memory (its peak "
+                        "resident memory measured), and batched haptic events per second")
+    p.add_argument("--large-points", type=positive, default=1e8,
+                   help="points of the large grid of --sweeps (default 1e8)")
+    p.add_argument("--startup", action="store_true",
+                   help="time only how fast the command starts: 'lra --help' and "
+                        "'lra steady --help' against importing NumPy and SciPy (medians "
+                        "of 7 runs each)")
+    return p
+
+
+def run(args, setup):
+    from ..bench import run_bench, run_startup_bench, run_sweep_bench
+
+    if args.startup:
+        return run_startup_bench(progress=say)
+    out = run_bench(setup.params, args.npar, args.cycles, args.experiment,
+                    steady_grid=args.steady_grid, progress=say)
+    if args.sweeps:
+        out["sweeps"] = run_sweep_bench(setup.params, large_points=int(args.large_points),
+                                        progress=say)
+    return out

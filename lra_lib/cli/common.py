@@ -1,0 +1,328 @@
+"""What every ``lra`` subcommand shares: argument types, the model it runs, progress.
+
+This module imports only NumPy-level parts of the library, so that building
+the parser (``lra --help``) starts fast; each subcommand imports what it
+computes with inside its ``run``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+import time
+from dataclasses import dataclass, field
+
+from ..parameters import LRAParameters
+
+__all__ = ["Parser", "Setup", "UsageError", "ACTUATOR_NAMES", "add_common", "add_drive",
+           "add_frequency", "drive_of", "frequency_of", "setup_of", "finite", "positive",
+           "count", "fraction", "memory_bytes", "Progress", "say"]
+
+#: The actuator presets, by name (:data:`lra_lib.actuators.ACTUATORS`; a test
+#: keeps the two equal, so that the parser need not import the identification).
+ACTUATOR_NAMES = ("draft", "g1040003d")
+#: The drives and their units.
+DRIVE_UNITS = {"force": "N", "current": "A", "voltage": "V"}
+#: Plain decimal notation, the only form a value may take on the command line.
+_DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$", re.ASCII)
+
+
+class UsageError(ValueError):
+    """A command line that asks for something that does not apply (one line, exit 2)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr, exit 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def say(text):
+    """A line of progress or a note on stderr."""
+    print(text, file=sys.stderr, flush=True)
+
+
+# ----------------------------------------------------------------- argument types
+def number(text) -> float:
+    """A number in plain decimal notation (``1.5``, ``-2e-3``); nothing else."""
+    text = str(text).strip()
+    if not _DECIMAL.match(text):
+        raise ValueError(f"{text!r} is not a number (plain decimal notation, e.g. 0.25 or 2e-3)")
+    return float(text)
+
+
+def finite(text):
+    try:
+        value = number(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not finite")
+    return value
+
+
+def positive(text):
+    value = finite(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
+    return value
+
+
+def count(text):
+    try:
+        value = int(text) if re.fullmatch(r"\s*\+?\d+\s*", text, re.ASCII) else None
+    except ValueError:
+        value = None
+    if value is None:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+    return value
+
+
+def memory_bytes(text):
+    units = {"": 1, "b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "kib": 2**10, "mib": 2**20,
+             "gib": 2**30}
+    t = text.strip().lower()
+    digits = t.rstrip("abcdefghijklmnopqrstuvwxyz")
+    unit = t[len(digits):]
+    if unit not in units:
+        raise argparse.ArgumentTypeError(f"{text!r}: the unit must be one of B, kB, MB, GB, "
+                                         f"KiB, MiB, GiB")
+    return positive(digits) * units[unit]
+
+
+def fraction(text):
+    value = finite(text)
+    if not 0 < value <= 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be in (0, 1]")
+    return value
+
+
+# ------------------------------------------------------------------- the options
+def network_names():
+    from ..networks import NETWORKS
+
+    return tuple(NETWORKS)
+
+
+def network_choice(text):
+    """A shipped network's name or a network file's path."""
+    if text in network_names() or text.endswith(".toml"):
+        return text
+    raise argparse.ArgumentTypeError(
+        f"invalid choice: {text!r} (choose from {', '.join(network_names())}, or give a "
+        f"network file NAME.toml)")
+
+
+def add_common(parser, network=True, actuator=True, zeta=True):
+    """``--network``, ``--actuator``, ``--set``, ``--zeta`` and ``--json``, as they apply."""
+    if network:
+        parser.add_argument("--network", type=network_choice, default="draft",
+                            metavar="NAME|FILE.toml",
+                            help="the model: a shipped network (" + ", ".join(network_names())
+                                 + "; default: draft) or a network file (.toml, see the "
+                                   "README)")
+    if actuator:
+        parser.add_argument("--actuator", choices=ACTUATOR_NAMES,
+                            help="the LRA: draft (the draft's) or g1040003d (a real 10 mm coin "
+                                 "LRA, identified from its datasheet); --set applies on top "
+                                 "(default: draft; a network file keeps its own values)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a parameter in SI units: a shipped network's (e.g. "
+                             "m2=0.18; names: " + ", ".join(LRAParameters.field_names())
+                             + ") or any element's value NAME.FIELD (e.g. case.m=0.3, "
+                               "skin_damper.b=5, coil.bl=1.2); repeatable")
+    if zeta:
+        parser.add_argument("--zeta", type=finite,
+                            help="LRA damping ratio of a shipped network (default 0.01)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def add_drive(parser, default):
+    group = parser.add_mutually_exclusive_group()
+    for name, unit in DRIVE_UNITS.items():
+        group.add_argument(f"--{name}", type=positive, metavar=unit,
+                           help=f"drive with a {name} of this amplitude [{unit}]"
+                                + (f" (default: {default[1]:g} {DRIVE_UNITS[default[0]]} of "
+                                   f"{default[0]})" if name == default[0] else ""))
+    parser.set_defaults(drive_default=default)
+
+
+def drive_of(args):
+    """The drive chosen on the command line: (name, amplitude)."""
+    for name in DRIVE_UNITS:
+        value = getattr(args, name, None)
+        if value is not None:
+            return name, value
+    return args.drive_default
+
+
+def add_frequency(parser):
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--ratio", type=positive,
+                       help="drive frequency as a multiple of the LRA's own f_n, the housing "
+                            "held fixed (default 1: at f_n, not at the coupled mode)")
+    group.add_argument("--frequency", type=positive, help="drive frequency [Hz]")
+    group.add_argument("--at-mode", action="store_true",
+                       help="drive at the LRA's mode in the coupled system (of the network "
+                            "with its force drive), as the book's numbers are")
+
+
+def frequency_of(args, setup) -> float:
+    """The drive frequency the options name. [Hz]"""
+    if args.frequency is not None:
+        return args.frequency
+    if getattr(args, "at_mode", False):
+        from ..model import modes
+
+        return modes(setup.system("force")).lra_frequency_hz
+    return (1.0 if args.ratio is None else args.ratio) * float(setup.natural_frequency())
+
+
+# ----------------------------------------------------------------------- the model
+@dataclass(frozen=True)
+class Setup:
+    """The model a command runs: a builder, its parameters, element values on top.
+
+    Attributes
+    ----------
+    builder : lra_lib.networks.Builder
+    params : LRAParameters
+        The shipped networks' parameters (the actuator preset's, then ``--set``).
+    values : dict
+        Element values ``NAME.FIELD`` given with ``--set``. [SI]
+    actuator : str or None
+        The preset named with ``--actuator``, if any.
+    """
+
+    builder: object
+    params: LRAParameters
+    values: dict = field(default_factory=dict)
+    actuator: str | None = None
+
+    def network(self, drive: str | None = None):
+        """The network, with ``drive`` or its own."""
+        from ..networks import with_actuator
+
+        net = self.builder(self.params, drive)
+        if self.actuator is not None and not self.builder.parameters:
+            net = with_actuator(net, self.params)
+        return net.with_values(self.values) if self.values else net
+
+    def system(self, drive: str | None = None):
+        """The network's system, with ``drive`` or the network's own."""
+        return self.network(drive).system()
+
+    def natural_frequency(self):
+        """The actuator's own f_n (its housing held fixed). [Hz]"""
+        if self.builder.parameters and not self.values and "f_n" in self.builder.parameters:
+            return self.params.f_n
+        return self.network().actuator_natural_frequency()
+
+    def params_json(self) -> dict:
+        """Every value the result used, SI: the network's own parameters and values."""
+        if self.builder.parameters:
+            out = {name: getattr(self.params, name) for name in self.builder.parameters}
+            out.update({k: float(v) for k, v in self.values.items()})
+            return out
+        return {k: float(v) for k, v in self.network().values().items()}
+
+
+def _split_set(items):
+    """``--set`` items as (parameters, element values), each {name: text}; refused twice."""
+    plain, dotted = {}, {}
+    for item in items or ():
+        name, sep, text = str(item).partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise UsageError(f"--set: expected NAME=VALUE, got {item!r}")
+        target = dotted if "." in name else plain
+        if name in plain or name in dotted:
+            raise UsageError(f"--set: {name} is given twice")
+        target[name] = text
+    return plain, dotted
+
+
+def setup_of(args, network=None) -> Setup:
+    """The model the command line names (``network`` fixes it, e.g. the jig's).
+
+    Raises
+    ------
+    UsageError or ValueError
+        For a malformed or repeated ``--set``, a parameter or value the
+        network does not have, or an invalid value; the message names it.
+    """
+    from ..actuators import actuator
+    from ..networks import resolve
+
+    builder = resolve(network or getattr(args, "network", "draft"))
+    plain, dotted = _split_set(getattr(args, "set", []))
+    name = getattr(args, "actuator", None)
+    base = actuator(name or "draft")
+    zeta = getattr(args, "zeta", None)
+    if not builder.parameters:
+        if plain:
+            first = next(iter(plain))
+            values = ", ".join(builder().values())
+            raise UsageError(f"--set: network {builder.name!r} (from {builder.source}) has no "
+                             f"parameter {first!r}; set its values NAME.FIELD: {values}")
+        if zeta is not None:
+            raise UsageError(f"--zeta applies to the shipped networks; for "
+                             f"{builder.name!r} set its actuator's damper, NAME.b=...")
+    items = []
+    for key, text in plain.items():
+        try:
+            number(text)
+        except ValueError:
+            raise UsageError(f"--set: {key}: {text.strip()!r} is not a number") from None
+        items.append(f"{key}={text}")
+    try:
+        params = LRAParameters.from_overrides(items, base)
+    except ValueError as exc:
+        raise UsageError(f"--set: {exc}") from None
+    for key in plain:
+        try:
+            builder.check_parameter(key)
+        except ValueError as exc:
+            raise UsageError(f"--set: {exc}") from None
+    if zeta is not None:
+        try:
+            params = params.replace(zeta=zeta)
+        except ValueError as exc:
+            raise UsageError(f"--zeta: {exc}") from None
+    values = {}
+    for key, text in dotted.items():
+        try:
+            values[key] = number(text)
+        except ValueError:
+            raise UsageError(f"--set: {key}: {text.strip()!r} is not a number") from None
+    setup = Setup(builder, params, values, name)
+    try:
+        setup.network()
+    except ValueError as exc:
+        raise UsageError(f"--set: {exc}") from None
+    return setup
+
+
+def stroke_limit_json(system):
+    """The actuator's stroke limit for a result, None where it states none. [m]"""
+    limit = float(system.roles.stroke_limit)
+    return limit if math.isfinite(limit) else None
+
+
+class Progress:
+    """Progress on stderr for work that takes more than two seconds: at most one line a second."""
+
+    def __init__(self, what):
+        self.what, self.start, self.shown = what, time.perf_counter(), 0.0
+
+    def __call__(self, done, total):
+        now = time.perf_counter() - self.start
+        if now < 2.0 or (now - self.shown < 1.0 and done < total):
+            return
+        self.shown = now
+        say(f"{self.what}: {100 * done / total:.0f} % ({done}/{total} blocks), {now:.0f} s")

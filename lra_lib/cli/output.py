@@ -1,0 +1,146 @@
+"""The ``lra`` command's results as people read them, and as JSON.
+
+A result is a dict whose keys carry their unit as a suffix (``source_power_w``,
+:data:`lra_lib.io.UNIT_SUFFIXES`); the human output splits each key into its
+name and unit once (:func:`split_unit`) and scales the value (mm, µW, %).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..formatting import eng, percent, sci
+from ..io import UNIT_SUFFIXES
+from ..parameters import LRAParameters
+
+__all__ = ["split_unit", "human", "print_human", "jsonable", "first_not_finite",
+           "SHARE_KEYS"]
+
+#: JSON key suffix -> unit: the library's table, and the datasheet's rms units.
+SUFFIX_UNITS = {suffix: unit for unit, suffix in UNIT_SUFFIXES.items() if suffix}
+SUFFIX_UNITS.update({"_m_s2": "m/s²", "_arms": "A rms", "_grms": "G rms", "_bytes": "B",
+                     "_percent": "%", "seconds": "s"})
+#: Keys that are shares of one energy in another: printed in percent.
+SHARE_KEYS = ("ee", "supply_to_skin_efficiency", "supply_to_mechanical_efficiency")
+
+
+def split_unit(key):
+    """(name, unit) of a JSON key named after its unit (``stroke_peak_m``); unit None if not."""
+    for suffix in sorted(SUFFIX_UNITS, key=len, reverse=True):
+        if key.endswith(suffix):
+            return key[: -len(suffix)].rstrip("_") or key, SUFFIX_UNITS[suffix]
+    return key, None
+
+
+def human(key, value):
+    """A key and its value as a person reads them: the unit scaled (mm, µW, %)."""
+    if isinstance(value, bool) or value is None:
+        return key, "yes" if value is True else ("no" if value is False else "—")
+    if not isinstance(value, (int, float)):
+        return key, str(value)
+    if key in SHARE_KEYS:
+        return key, percent(value)
+    name, unit = split_unit(key)
+    if unit is None:
+        return key, sci(value, 3) if isinstance(value, float) else str(value)
+    if unit == "%":
+        return name, f"{value:.4g}\u00a0%"
+    if unit == "A rms":
+        return name, eng(value, "A", 4) + " rms"
+    if " " in unit.partition("/")[0] or unit in ("rad", "B"):
+        return name, f"{value:.4g}\u00a0{unit}"
+    return name, eng(value, unit, 5 if unit == "Hz" else 4)
+
+
+def _table(rows):
+    """Aligned columns of (label, text) rows."""
+    width = max((len(a) for a, _ in rows), default=0)
+    return [f"{a.ljust(width)}  {b}" for a, b in rows]
+
+
+def _parameter_unit(name):
+    if name in LRAParameters.field_names():
+        unit = LRAParameters.describe(name)["unit"]
+    else:
+        from ..network import ELEMENT_FIELDS
+
+        field = name.rpartition(".")[2]
+        unit = next((u for items in ELEMENT_FIELDS.values()
+                     for f, (_, u) in items.items() if f == field), "")
+    return {"-": "", "ohm": "Ω"}.get(unit, unit)
+
+
+def print_human(result, indent=""):
+    """Print a result as aligned, scaled rows (lists of records as tables)."""
+    scalars = []
+
+    def flush():
+        for line in _table(scalars):
+            print(indent + line)
+        scalars.clear()
+
+    for key, value in result.items():
+        if isinstance(value, list) and value and isinstance(value[0], dict):
+            flush()
+            print(f"{indent}{key}:")
+            columns = list(value[0])
+            cells = [[human(c, item.get(c))[1] for c in columns] for item in value]
+            heads = [c if c in SHARE_KEYS else split_unit(c)[0] for c in columns]
+            widths = [max(len(h), *(len(r[k]) for r in cells)) for k, h in enumerate(heads)]
+            print(indent + "  " + "  ".join(h.ljust(w) for h, w in zip(heads, widths)))
+            for r in cells:
+                print(indent + "  " + "  ".join(c.ljust(w) for c, w in zip(r, widths)))
+        elif key == "params" and isinstance(value, dict):
+            flush()
+            print(f"{indent}{key}:")
+            rows = [(name, f"{v:g}\u00a0{_parameter_unit(name)}".rstrip("\u00a0"))
+                    for name, v in value.items()]
+            for line in _table(rows):
+                print(indent + "  " + line)
+        elif isinstance(value, dict) and value:
+            flush()
+            print(f"{indent}{key}:")
+            print_human(value, indent + "  ")
+        elif isinstance(value, list):
+            scalars.append((key, ", ".join(human(key, v)[1] for v in value)))
+        else:
+            scalars.append(human(key, value))
+    flush()
+
+
+def first_not_finite(value, key=""):
+    """The key of the first number in ``value`` that is NaN or infinite, or None.
+
+    Run on the result as computed, before it is made JSON (where NaN would be
+    null and the check could not see it).
+    """
+    if isinstance(value, dict):
+        for k, v in value.items():
+            found = first_not_finite(v, k)
+            if found is not None:
+                return found
+    elif isinstance(value, (list, tuple)):
+        for v in value:
+            found = first_not_finite(v, key)
+            if found is not None:
+                return found
+    elif isinstance(value, (np.ndarray, np.generic)):
+        if np.issubdtype(np.asarray(value).dtype, np.number) and not np.all(
+                np.isfinite(value)):
+            return key
+    elif isinstance(value, float) and not math.isfinite(value):
+        return key
+    return None
+
+
+def jsonable(value):
+    """Plain JSON types (NumPy's made Python's)."""
+    if isinstance(value, dict):
+        return {k: jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if isinstance(value, (np.ndarray, np.generic)):
+        return jsonable(value.tolist())
+    return value

@@ -1,0 +1,58 @@
+"""``lra simulate``: a simulation from rest and the energy ledger of its final window."""
+
+from __future__ import annotations
+
+from .common import (add_common, add_drive, add_frequency, drive_of, fraction, frequency_of,
+                     positive, stroke_limit_json)
+
+HELP = "simulate and take the energy ledger"
+#: The drive waveforms and the ledger's methods (:data:`lra_lib.drives.DRIVES`,
+#: :data:`lra_lib.ledger.METHODS`; a test keeps them equal).
+WAVEFORMS = ("sine", "pulse")
+METHODS = ("exact", "trapezoid")
+
+
+def add(sub):
+    p = sub.add_parser("simulate", help=HELP, description=HELP + ".")
+    add_common(p)
+    add_drive(p, ("force", 1.0))
+    add_frequency(p)
+    p.add_argument("--waveform", choices=WAVEFORMS, default="sine",
+                   help="sine, or the draft's pulse train (default: sine)")
+    p.add_argument("--cycles", type=positive, default=400.0,
+                   help="run length in cycles of f_n (default 400)")
+    p.add_argument("--dt", type=positive, default=1e-4, help="time step [s] (default 1e-4)")
+    p.add_argument("--window", type=fraction, default=0.25,
+                   help="final fraction of the run analysed (default 0.25)")
+    p.add_argument("--method", choices=METHODS, default="exact",
+                   help="exact integrals, or the draft's trapezoid sums (default: exact)")
+    return p
+
+
+def run(args, setup):
+    from .. import metrics
+    from ..drives import make_drive, time_grid
+    from ..io import suffixed
+    from ..ledger import energy_ledger
+    from ..simulate import simulate
+
+    drive, amplitude = drive_of(args)
+    net = setup.network(drive)
+    system = net.system()
+    f = frequency_of(args, setup)
+    t = time_grid(args.cycles / float(setup.natural_frequency()), args.dt)
+    traj = simulate(system, t, make_drive(args.waveform, t, f, amplitude))
+    led = energy_ledger(traj, args.window, args.method)
+    units = system.signal_units
+    out = {"network": net.name, "drive": system.input, "amplitude": amplitude,
+           "amplitude_unit": system.input_unit, "waveform": args.waveform,
+           "frequency_hz": f, "method": args.method, "window_s": led.duration}
+    out.update({suffixed(f"{k}_energy", "J"): v for k, v in led.flows.items()})
+    out.update(stored_change_j=led.stored_change, residual_j=led.residual,
+               relative_residual=led.relative_residual, leak_percent=led.leak_percent)
+    out.update({suffixed(k, metrics.FIGURES[k][1]): v for k, v in metrics.figures(led).items()})
+    out.update({suffixed(f"{k}_amplitude", units[k]): v for k, v in led.amplitudes.items()})
+    out.update({suffixed(f"{k}_peak", units[k]): v for k, v in led.peaks.items()})
+    out.update(stroke_limit_m=stroke_limit_json(system),
+               exceeds_stroke_limit=bool(system.roles.exceeds_stroke(led.peaks["stroke"])))
+    return out

@@ -1,0 +1,46 @@
+"""``lra steady``: the periodic steady state under a sine."""
+
+from __future__ import annotations
+
+from .common import (add_common, add_drive, add_frequency, drive_of, frequency_of,
+                     stroke_limit_json)
+
+HELP = "periodic steady state under a sine"
+
+
+def add(sub):
+    p = sub.add_parser("steady", help=HELP, description=HELP + ".")
+    add_common(p)
+    add_drive(p, ("force", 1.0))
+    add_frequency(p)
+    return p
+
+
+def report(s, system) -> dict:
+    """A steady state's flows, amplitudes, phases, figures and residual, keyed with units."""
+    from .. import metrics
+    from ..io import suffixed
+
+    units = system.signal_units
+    out = {suffixed(f"{k}_power", "W"): v for k, v in s.flows.items()}
+    out.update({suffixed(f"{k}_amplitude", units[k]): v for k, v in s.amplitudes.items()})
+    out.update({f"{k}_phase_rad": s.phase(k) for k in system.signals})
+    out.update({suffixed(k, metrics.FIGURES[k][1]): v for k, v in metrics.figures(s).items()})
+    out["residual_power_w"] = s.residual
+    return out
+
+
+def run(args, setup):
+    from ..steady import steady_state
+
+    drive, amplitude = drive_of(args)
+    net = setup.network(drive)
+    system = net.system()
+    f = frequency_of(args, setup)
+    s = steady_state(system, f, amplitude)
+    out = {"network": net.name, "drive": system.input, "amplitude": amplitude,
+           "amplitude_unit": system.input_unit, "frequency_hz": f}
+    out.update(report(s, system))
+    out.update(stroke_limit_m=stroke_limit_json(system),
+               exceeds_stroke_limit=bool(system.roles.exceeds_stroke(s.amplitudes["stroke"])))
+    return out
