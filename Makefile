@@ -46,7 +46,7 @@ SET ?=
 
 book: export LRA_SET = $(value SET)
 book: $(STAMP) $(MATHJAX)
-	$(BIN)/python -m lra_lib.study build
+	$(BIN)/python -m lra_lib.book build
 
 # Debian's Chromium and its driver, for the PDF and the browser test: installed
 # with apt when missing and this is root; otherwise a message saying what to install.
@@ -60,7 +60,7 @@ chromium:
 # headless Chromium, offline (the book is built first if it is not).
 pdf: $(STAMP) chromium
 	@test -f _build/html/index.html || $(MAKE) book
-	$(BIN)/python -m lra_lib.study pdf
+	$(BIN)/python -m lra_lib.book pdf
 
 # Every page of the built report in headless Chromium (after `make book`).
 browser: $(STAMP) chromium

@@ -25,6 +25,8 @@ every line of a datasheet.
 
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -193,7 +195,10 @@ def actuator(name: str, params: LRAParameters | None = None) -> LRAParameters:
     return ACTUATORS[name](base)
 
 
+@functools.lru_cache(maxsize=64)
 def _g1040003d(params):
+    # identified once per set of parameters: the least squares take 0.15 s, and
+    # LRAParameters is frozen, so the identified preset can be shared
     return identify(params=params, **G1040003D_POINT)
 
 

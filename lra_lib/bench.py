@@ -124,7 +124,7 @@ def run_bench(params: LRAParameters | None = None, npar: int = 10, cycles: float
     }
 
 
-def _six_parameter_grid(points: int, params: LRAParameters) -> dict:
+def six_parameter_grid(points: int, params: LRAParameters) -> dict:
     """A grid over six design parameters with about ``points`` points."""
     per_axis = max(2, int(round(points ** (1 / 6))))
     last = max(2, int(np.ceil(points / per_axis**5)))
@@ -148,7 +148,7 @@ def large_grid(points: int = 10**8, memory_limit: float = 2**30) -> dict:
     from .sweep import sweep
 
     params = LRAParameters()
-    grid = _six_parameter_grid(points, params)
+    grid = six_parameter_grid(points, params)
     t0 = time.perf_counter()
     ds = sweep(grid, params, drive="voltage", variables=["supply_to_skin_efficiency"],
                compute=False, memory_limit=memory_limit)
@@ -199,7 +199,7 @@ def run_sweep_bench(params: LRAParameters | None = None, steady_points: int = 2 
     params = LRAParameters() if params is None else params
     say = progress or (lambda text: None)
     out = {}
-    grid = _six_parameter_grid(steady_points, params)
+    grid = six_parameter_grid(steady_points, params)
     n = int(np.prod([len(v) for v in grid.values()]))
     for label, kwargs in (("figures", dict(variables=["ee", "supply_to_skin_efficiency"])),
                           ("all_variables", {})):

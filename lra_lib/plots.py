@@ -439,7 +439,7 @@ def plot_summary(curves: dict, axes=None):
 
     ee, the supply-to-skin efficiency (both in percent) and the energy of a
     just-perceptible click, for each damping ratio of ``curves``
-    (:func:`lra_lib.answers.summary_curves`), the LRA's mode marked.
+    (:func:`lra_lib.book.answers.summary_curves`), the LRA's mode marked.
 
     Returns
     -------

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from lra_lib import LRAParameters, energy_ledger, networks
-from lra_lib.actuators import (ACTUATORS, G1040003D, G1040003D_POINT, STANDARD_GRAVITY,
+from lra_lib.actuators import (G1040003D, G1040003D_POINT, STANDARD_GRAVITY,
                                actuator, datasheet_check, envelope, identify, jig_report)
 from lra_lib.cli import main
 from lra_lib.drives import time_grid
@@ -24,15 +24,29 @@ def report(real):
     return jig_report(real, G1040003D.voltage_rms, G1040003D.f0)
 
 
-def test_identified_point_hits_its_targets(real):
+def test_identified_point_holds_in_the_time_domain(real):
+    # The identification fits the steady state; a simulation is another method.
+    # Driven at f0 with the rated voltage until steady, the block's rms
+    # acceleration over the last 20 periods is the target's (1.9 G) ...
     system = networks.jig(real, "voltage").system()
-    m = modes(system)
-    assert m.lra_frequency_hz == pytest.approx(G1040003D.f0, rel=1e-9)
-    assert 1 / (2 * m.lra_damping_ratio) == pytest.approx(G1040003D_POINT["q_total"], rel=1e-9)
-    s = steady_state(system, G1040003D.f0, G1040003D.voltage_rms * np.sqrt(2))
-    a = float(s.amplitude("a_block")) / np.sqrt(2) / STANDARD_GRAVITY
-    assert a == pytest.approx(G1040003D_POINT["acceleration_grms"], rel=1e-9)
-    assert real.r_e == G1040003D.resistance and real.m1 == G1040003D_POINT["m1"]
+    f0, v = G1040003D.f0, G1040003D.voltage_rms
+    t = time_grid(0.6, 1e-5)
+    traj = simulate(system, t, v * np.sqrt(2) * np.sin(2 * np.pi * f0 * t))
+    last = t > t[-1] - 20 / f0
+    a_rms = np.sqrt(np.mean(traj["a_block"][last] ** 2)) / STANDARD_GRAVITY
+    assert a_rms == pytest.approx(G1040003D_POINT["acceleration_grms"], rel=2e-3)
+    # ... and left to ring, the stroke's envelope decays as a mode of quality
+    # Q_total: its amplitude falls by exp(-pi n / Q) in n periods
+    ring = simulate(system, t, np.where(t < 0.3, v * np.sqrt(2) * np.sin(2 * np.pi * f0 * t),
+                                        0.0))
+    x = np.abs(ring["stroke"])
+    f_mode = modes(system).lra_frequency_hz
+    def peak_after(t0):
+        sel = (t >= t0) & (t < t0 + 1 / f_mode)
+        return x[sel].max()
+    n = 5
+    q = np.pi * n / np.log(peak_after(0.305) / peak_after(0.305 + n / f_mode))
+    assert q == pytest.approx(G1040003D_POINT["q_total"], rel=0.03)
 
 
 def test_every_datasheet_line_is_met(real):
@@ -91,11 +105,16 @@ def test_impossible_targets_are_refused(kwargs, match):
         identify(**kwargs)
 
 
-def test_actuator_presets():
-    p = LRAParameters(m2=0.3)
-    assert actuator("draft", p) is p
-    assert actuator("g1040003d", p).m2 == 0.3
-    assert set(ACTUATORS) == {"draft", "g1040003d"}
+def test_actuator_presets_change_only_the_actuator():
+    p = LRAParameters(m2=0.3, n_contact=2, k_foam=300.0)
+    real = actuator("g1040003d", p)
+    for name in LRAParameters.field_names():
+        group = LRAParameters.describe(name)["group"]
+        if group != "actuator":
+            assert getattr(real, name) == getattr(p, name), name
+    assert real.r_e != p.r_e and real.m1 != p.m1
+    # identified once per parameter set: the same object again, no new least squares
+    assert actuator("g1040003d", p) is real
     with pytest.raises(ValueError, match="actuator must be one of draft, g1040003d"):
         actuator("g1040003x")
 

@@ -9,7 +9,7 @@ import pytest
 
 import lra_lib
 from lra_lib import LRAParameters, metrics, model, networks
-from lra_lib.answers import ZETA_DAMPED, ZETA_RESONANT, Number, key_numbers
+from lra_lib.book.answers import ZETA_DAMPED, ZETA_RESONANT, Number, key_numbers
 from lra_lib.steady import steady_state
 
 
@@ -68,9 +68,13 @@ def test_text_formats():
     assert Number(4348.2, "-", "x", "q1", digits=",.0f").text == "4,348"
 
 
+#: Deprecated aliases: their docstrings are their new homes'.
+ALIASES = ("lra_lib.study", "lra_lib.answers")
+
+
 def _modules():
-    return sorted(m.name for m in pkgutil.iter_modules(lra_lib.__path__, "lra_lib.")
-                  if m.name != "lra_lib.__main__")
+    return sorted(m.name for m in pkgutil.walk_packages(lra_lib.__path__, "lra_lib.")
+                  if not m.name.endswith("__main__") and m.name not in ALIASES)
 
 
 @pytest.mark.parametrize("name", _modules())
@@ -81,7 +85,7 @@ def test_docstring_examples(name):
 
 
 def test_detuning_cost_is_least_at_the_mode_and_smaller_for_a_broader_resonance():
-    from lra_lib.answers import detuning_cost
+    from lra_lib.book.answers import detuning_cost
     p = LRAParameters()
     detune = np.array([-0.05, -0.01, 0.0, 0.01, 0.05])
     narrow, q_narrow = detuning_cost(p, "draft", detune)

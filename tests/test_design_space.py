@@ -84,7 +84,9 @@ def test_a_sample_is_one_dimension_with_its_parameters_as_coordinates():
 def test_samplers_are_reproducible_and_cover_their_ranges():
     a = sample(["m2=0.1:0.45", "zeta=geom:0.01:1"], 64, "sobol", seed=1)
     b = sample(["m2=0.1:0.45", "zeta=geom:0.01:1"], 64, "sobol", seed=1)
+    other = sample(["m2=0.1:0.45", "zeta=geom:0.01:1"], 64, "sobol", seed=2)
     np.testing.assert_array_equal(a["zeta"], b["zeta"])
+    assert not np.array_equal(a["zeta"], other["zeta"])         # the seed is used
     assert 0.1 <= a["m2"].min() and a["m2"].max() <= 0.45
     # log-uniform: about half the points below the geometric mean
     assert 0.35 < np.mean(a["zeta"] < 0.1) < 0.65
@@ -298,9 +300,14 @@ def test_cli_streams_a_result_larger_than_its_memory(capsys, tmp_path):
 
 
 def test_sweep_bench_reports_its_figures():
+    from lra_lib.bench import six_parameter_grid
+
     out = run_sweep_bench(steady_points=2000, large_points=3000, events=32, repeats=1)
-    assert out["steady_figures"]["points_per_s"] > 0
     big = out["large_grid"]
-    assert big["points"] >= 3000 and big["peak_rss_bytes"] > 0
-    assert 0 < big["best_supply_to_skin_efficiency"] < 1
-    assert out["events_32_samples_per_period"]["events"] == 32
+    # the block-by-block reduction against the whole grid computed at once
+    grid = six_parameter_grid(3000, LRAParameters())
+    whole = sweep(grid, drive="voltage", variables=["supply_to_skin_efficiency"])
+    assert big["points"] == whole["supply_to_skin_efficiency"].size
+    assert big["best_supply_to_skin_efficiency"] == pytest.approx(
+        float(whole["supply_to_skin_efficiency"].max()), rel=1e-12)
+    assert big["peak_rss_bytes"] > 50 * 2**20       # an interpreter with NumPy, measured

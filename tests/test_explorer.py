@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from lra_lib import LRAParameters, closed_forms
-from lra_lib.explorer import DRIVE_CHOICES, NETWORK_CHOICES, Explorer
+from lra_lib.explorer import Explorer
 
 
 @pytest.fixture
@@ -44,7 +44,7 @@ def test_skin_and_case_controls(ex):
 
 def test_drive_and_network_menus(ex):
     ex.controls["drive"].value = "sine, 1 V voltage"
-    assert ex.state["drive"] == DRIVE_CHOICES["sine, 1 V voltage"] == "voltage"
+    assert ex.state["drive"] == "voltage"
     ex.controls["ratio"].value = 1.2
     assert ex.state["drive_frequency_hz"] == pytest.approx(180.0)
     marker = ex.figure.axes[0].get_lines()[3].get_xdata()[0]
@@ -52,7 +52,6 @@ def test_drive_and_network_menus(ex):
     assert "180\u00a0Hz" in ex.summary.value and "V" in ex.summary.value
     assert sum(ex.state["shares"].values()) == pytest.approx(1.0, rel=1e-9)   # all of it
     ex.controls["network"].value = "Kelvin-Voigt skin (parallel)"
-    assert NETWORK_CHOICES[ex.controls["network"].value] == "kelvin_voigt"
     assert ex.state["network"] == "kelvin_voigt" and ex.state["ee"] > 0.005
 
 

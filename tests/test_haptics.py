@@ -79,8 +79,11 @@ def test_pulse_and_force_drive_events():
     t = drives.time_grid(0.3, 1e-5)
     force = networks.draft(p).system()
     ev = event_metrics(simulate(force, t, single_pulse(t, 1e-3, 0.5)), 1e-3, 150.0)
-    # a force drive has no coil: the energy in is the actuator's work
-    assert ev.input_energy == ev.flows["source"]
+    # a force drive has no coil: the energy in is the actuator's work, here
+    # against the trapezoid rule on the sampled power f (v_case - v_lra)
+    traj = simulate(force, t, single_pulse(t, 1e-3, 0.5))
+    power = traj.u * (traj["v_case"] - traj["v_lra"])
+    assert ev.input_energy == pytest.approx(np.trapezoid(power, t), rel=1e-2)
     with pytest.raises(ValueError, match="kind must be burst or pulse"):
         haptic_event(force, 150.0, kind="chirp")
     with pytest.raises(ValueError, match="width must be"):

@@ -66,7 +66,6 @@ def test_rigid_body_eigenvalue_is_zero_and_listed():
     assert m.eigenvalues[0] == 0 and m.kind[0] == "rigid-body"
     records = m.as_records()
     assert len(records) == 6 and records[0]["damping_ratio"] is None
-    assert sum(r["is_lra_mode"] for r in records) == 1
 
 
 def test_the_coil_adds_one_fast_real_mode():

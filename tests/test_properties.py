@@ -85,9 +85,17 @@ def test_ledger_closes_for_random_networks(net, f, waveform, amplitude):
 @given(net=networks_())
 def test_mass_and_stiffness_matrices(net):
     m, k, c = net.mass_matrix(), net.stiffness_matrix(), net.damping_matrix()
-    np.testing.assert_array_equal(m, m.T)
-    np.testing.assert_array_equal(k, k.T)
-    np.testing.assert_array_equal(c, c.T)
+    # K and C against another path: the Hessians of the system's stored
+    # potential energy (1/2 x^T K x) and of its dampers' dissipation (v^T C v)
+    system = net.system()
+    nb = len(net.bodies)
+    x, v = np.arange(0, 2 * nb, 2), np.arange(1, 2 * nb, 2)
+    potential = sum(system.stores[f"potential_{s.name}"].symmetric()
+                    for s in net.springs) if net.springs else np.zeros((2 * nb + 2,) * 2)
+    np.testing.assert_allclose(k, 2 * potential[np.ix_(x, x)], rtol=1e-12, atol=1e-12)
+    dissipation = sum(system.flows[d.name].symmetric() for d in net.dampers) \
+        if net.dampers else np.zeros((2 * nb + 2,) * 2)
+    np.testing.assert_allclose(c, dissipation[np.ix_(v, v)], rtol=1e-12, atol=1e-12)
     assert np.all(np.linalg.eigvalsh(m) > 0)
     assert np.all(np.linalg.eigvalsh(k) >= -1e-9 * max(1.0, np.abs(k).max()))
     assert np.all(np.linalg.eigvalsh(c) >= -1e-9 * max(1.0, np.abs(c).max()))

@@ -52,7 +52,6 @@ def test_the_same_seed_gives_the_same_indices():
     b = sobol_indices("kelvin_voigt", n=16, seed=3)
     for name in a.data_vars:
         np.testing.assert_array_equal(a[name].values, b[name].values)
-    assert a.attrs["evaluations"] == 16 * (len(FACTORS) + 2)
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -5,12 +5,12 @@ import pytest
 from nbclient import NotebookClient
 
 from lra_lib import LRAParameters
-from lra_lib.study import SET_ENV, banner, set_items, study_parameters
+from lra_lib.book.study import SET_ENV, banner, set_items, study_parameters
 from tests import nbref
 
 
 def test_default_is_the_draft(monkeypatch, capsys):
-    from lra_lib.study import show_banner
+    from lra_lib.book.study import show_banner
     monkeypatch.delenv(SET_ENV, raising=False)
     assert study_parameters() == LRAParameters()
     assert banner(study_parameters()) == ""
@@ -60,7 +60,7 @@ def test_a_chapter_rerun_with_overrides(monkeypatch):
 
 
 def test_findings_stop_the_draft_build(monkeypatch):
-    from lra_lib.study import check_findings
+    from lra_lib.book.study import check_findings
     monkeypatch.delenv(SET_ENV, raising=False)
     assert check_findings("q9", [(True, "holds")]) is None
     with pytest.raises(AssertionError, match="q9: these findings do not hold: ee peaks; x"):
@@ -70,7 +70,7 @@ def test_findings_stop_the_draft_build(monkeypatch):
 def test_findings_are_marked_and_recorded_for_other_parameters(monkeypatch, tmp_path):
     import json
 
-    from lra_lib.study import FINDINGS_ENV, check_findings
+    from lra_lib.book.study import FINDINGS_ENV, check_findings
     record = tmp_path / "findings.jsonl"
     monkeypatch.setenv(SET_ENV, "zeta=0.5")
     monkeypatch.setenv(FINDINGS_ENV, str(record))
@@ -89,7 +89,7 @@ def test_make_book_passes_set_through_the_environment():
     proc = subprocess.run(["make", "-n", "book", f"SET={hostile}"], cwd=nbref.ROOT,
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
-    commands = [line for line in proc.stdout.splitlines() if "lra_lib.study build" in line]
+    commands = [line for line in proc.stdout.splitlines() if "lra_lib.book build" in line]
     assert commands and all("INJECTED" not in line for line in commands)
     assert "INJECTED" not in proc.stdout
 
@@ -107,13 +107,13 @@ def test_set_build_lists_failed_findings_in_reading_order(monkeypatch, tmp_path,
     import shutil
     from pathlib import Path
 
-    from lra_lib import study
+    from lra_lib.book import build as study
     root = Path(__file__).resolve().parents[1]
     shutil.copy(root / "_toc.yml", tmp_path / "_toc.yml")
     monkeypatch.setenv(SET_ENV, "n_contact=2")
 
     def finish_in_any_order(command, env):
-        assert command[:4] == [study.sys.executable, "-m", "lra_lib.study", "jupyter-book"]
+        assert command[:4] == [study.sys.executable, "-m", "lra_lib.book", "jupyter-book"]
         assert env["OPENBLAS_NUM_THREADS"] == os.environ.get("OPENBLAS_NUM_THREADS", "1")
         with open(env[study.FINDINGS_ENV], "a") as fh:
             for chapter in ("conclusions", "q1_model", "hands"):

@@ -6,7 +6,7 @@ that parallel reading is safe. The one that does not is
 ``sphinx_multitoc_numbering`` (loaded by sphinx-external-toc), whose only
 effect is to replace ``TocTreeCollector.assign_section_numbers``; Sphinx calls
 that once, in the main process, after the parallel reads have been merged,
-so it is safe. This declares it so. ``python -m lra_lib.study build`` then
+so it is safe. This declares it so. ``python -m lra_lib.book build`` then
 runs Jupyter Book with one reading process per core.
 """
 

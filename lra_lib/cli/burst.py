@@ -12,7 +12,7 @@ HELP = "one haptic event from rest: energy, peak skin motion, timing"
 #: The events and the detection thresholds (:data:`lra_lib.haptics.EVENT_KINDS`,
 #: :data:`lra_lib.perception.CONDITIONS`; a test keeps them equal).
 KINDS = ("burst", "pulse")
-CONDITIONS = ("probe", "grasp")
+CONDITIONS = ("contactor", "grasp")
 
 
 def add(sub):
@@ -38,7 +38,7 @@ def run(args, setup):
     from ..io import suffixed
     from ..perception import THRESHOLD_RANGE_HZ, describe, threshold_displacement
 
-    drive, amplitude = drive_of(args)
+    drive, amplitude = drive_of(args, setup)
     net = setup.network(drive)
     system = net.system()
     f = frequency_of(args, setup)

@@ -148,16 +148,23 @@ def add_drive(parser, default):
         group.add_argument(f"--{name}", type=positive, metavar=unit,
                            help=f"drive with a {name} of this amplitude [{unit}]"
                                 + (f" (default: {default[1]:g} {DRIVE_UNITS[default[0]]} of "
-                                   f"{default[0]})" if name == default[0] else ""))
+                                   f"{default[0]}; a network file's own drive, 1 V with a "
+                                   f"coil)" if name == default[0] else ""))
     parser.set_defaults(drive_default=default)
 
 
-def drive_of(args):
-    """The drive chosen on the command line: (name, amplitude)."""
+def drive_of(args, setup=None):
+    """The drive chosen on the command line: (name, amplitude).
+
+    Without a drive option: the command's default for a shipped network, and
+    a network file's own drive (a voltage with a coil) at amplitude 1.
+    """
     for name in DRIVE_UNITS:
         value = getattr(args, name, None)
         if value is not None:
             return name, value
+    if setup is not None and setup.builder.source != "shipped":
+        return setup.builder.default_drive, 1.0
     return args.drive_default
 
 

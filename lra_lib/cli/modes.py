@@ -19,7 +19,7 @@ def add(sub):
 def run(args, setup):
     from ..model import modes
 
-    drive = drive_of(args)[0]
+    drive = drive_of(args, setup)[0]
     net = setup.network(drive)
     system = net.system()
     m = modes(system)

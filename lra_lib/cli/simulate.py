@@ -36,7 +36,7 @@ def run(args, setup):
     from ..ledger import energy_ledger
     from ..simulate import simulate
 
-    drive, amplitude = drive_of(args)
+    drive, amplitude = drive_of(args, setup)
     net = setup.network(drive)
     system = net.system()
     f = frequency_of(args, setup)

@@ -33,7 +33,7 @@ def report(s, system) -> dict:
 def run(args, setup):
     from ..steady import steady_state
 
-    drive, amplitude = drive_of(args)
+    drive, amplitude = drive_of(args, setup)
     net = setup.network(drive)
     system = net.system()
     f = frequency_of(args, setup)

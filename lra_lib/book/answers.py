@@ -1,0 +1,332 @@
+r"""The study's answers in numbers: what the introduction and the conclusions quote.
+
+Each chapter of the book computes its own figures and tables; this module
+computes the few numbers that carry its answer, with the same library calls
+and the same definitions, so that the pages that summarise the study cannot
+drift from the chapters. Every number names the band or the point it holds
+at: a "best" or "at most" without its band is not a result.
+
+>>> from lra_lib.book.answers import key_numbers
+>>> numbers = key_numbers()                       # the draft's parameters
+>>> numbers["f_mode"].text
+'151.67\xa0Hz'
+>>> round(numbers["ee_resonant"].value, 5)        # a share, not a percentage
+0.00125
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+from .. import closed_forms, metrics, model, networks
+from ..actuators import actuator
+from ..formatting import sci
+from ..haptics import haptic_event, haptic_events
+from ..network import Spring
+from ..parameters import LRAParameters
+from ..perception import threshold_displacement
+from ..sensitivity import FACTORS
+from ..steady import steady_state
+
+__all__ = ["Number", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
+           "CLICK_BAND", "SUMMARY_ZETAS"]
+
+#: The resonant and the non-resonant LRA the study compares (the draft's). [-]
+ZETA_RESONANT, ZETA_DAMPED = 0.01, 1.0
+#: The band of click frequencies searched for the non-resonant LRA's cheapest
+#: click, in units of f_n up to 300 Hz (the threshold curves' upper end). [-]
+CLICK_BAND = (0.5, 300.0)
+#: The detuning at which the cost of missing the mode is quoted. [-]
+DETUNING = 0.05
+#: Drive frequencies, in units of the LRA's mode, between which ee's fall is quoted. [-]
+EE_BAND = (0.95, 1.05)
+
+
+@dataclass(frozen=True)
+class Number:
+    """One number of the study's answer.
+
+    Attributes
+    ----------
+    value : float
+        In SI units, or a plain ratio (a share is a fraction, not a percentage).
+    unit : str
+        Of ``value``.
+    label : str
+        What it is, and where (frequency, band, drive) it holds.
+    chapter : str
+        The book's page that derives and shows it.
+    scale, shown, digits : float, str, str
+        How the page prints it: ``value * scale`` with the format ``digits``
+        and the unit ``shown``.
+    """
+
+    value: float
+    unit: str
+    label: str
+    chapter: str
+    scale: float = 1.0
+    shown: str = ""
+    digits: str = ".3g"
+
+    @property
+    def text(self) -> str:
+        """The printed value with its unit, e.g. ``'0.125 %'``."""
+        unit = self.shown if self.shown or self.scale != 1.0 else self.unit
+        if self.digits.endswith("e"):       # powers of ten for people, not e-notation
+            value = sci(self.value * self.scale, int(self.digits.strip(".e") or 0) + 1)
+        else:
+            value = format(self.value * self.scale, self.digits).replace("-", "−")
+        return f"{value}\u00a0{unit}" if unit not in ("", "-") else value
+
+
+def _draft(p, drive="force"):
+    return networks.draft(p, drive).system()
+
+
+def _mode(p):
+    return model.modes(_draft(p)).lra_frequency_hz
+
+
+def _model_numbers(p):
+    f_mode = _mode(p)
+    z = complex(closed_forms.skin_impedance_series(p, p.f_n))
+    w = 2 * np.pi * p.f_n
+    return {
+        "f_mode": Number(f_mode, "Hz", "the LRA's mode in the phone", "q1_model",
+                         digits=".2f"),
+        "skin_resistance": Number(z.real, "N s/m", f"the skin's resistance at {p.f_n:g} Hz",
+                                  "q1_model", digits=".2f"),
+        "skin_reactance": Number(-z.imag, "N s/m",
+                                 f"the skin's (spring-like) reactance at {p.f_n:g} Hz",
+                                 "q1_model", digits=".2f"),
+        "case_over_skin": Number(w * p.m2 / abs(z), "-",
+                                 f"the case's inertia over the skin's impedance at {p.f_n:g} Hz",
+                                 "q1_model", digits=".0f"),
+    }, f_mode
+
+
+def _efficiency_numbers(p, f_mode):
+    res = steady_state(_draft(p.replace(zeta=ZETA_RESONANT)), f_mode)
+    damp = steady_state(_draft(p.replace(zeta=ZETA_DAMPED)), f_mode)
+    # ee with the LRA's spring changed and its damper kept: K1 = 0, K1/9, K1, 4 K1
+    ee_k1 = []
+    for factor in (0.0, 1 / 9, 1.0, 4.0):
+        net = networks.draft(p.replace(zeta=ZETA_RESONANT)).without("lra_spring")
+        if factor:
+            net = net.extended(Spring("lra_spring", "lra", "case", factor * p.k1))
+        ee_k1.append(float(metrics.ee(steady_state(net.system(), p.f_n))))
+    ee_k1 = np.array(ee_k1)
+    band = steady_state(_draft(p.replace(zeta=ZETA_RESONANT)), f_mode * np.array(EE_BAND))
+    ee_band = metrics.ee(band)
+    return {
+        "ee_resonant": Number(float(metrics.ee(res)), "-",
+                              f"ee at the mode, ζ = {ZETA_RESONANT:g}", "q2_energy_flows",
+                              100.0, "%", ".3f"),
+        "ee_damped": Number(float(metrics.ee(damp)), "-",
+                            f"ee at the mode, ζ = {ZETA_DAMPED:g}", "q2_energy_flows",
+                            100.0, "%", ".2g"),
+        "ee_k1_spread": Number(float(np.ptp(ee_k1) / ee_k1.mean()), "-",
+                               f"relative spread of ee at {p.f_n:g} Hz over K1 = 0 to 4 K1, "
+                               "B1 fixed", "q4_experiments", digits=".0e"),
+        "ee_band_ratio": Number(float(ee_band[0] / ee_band[1]), "-",
+                                f"ee at {EE_BAND[0]:g} over ee at {EE_BAND[1]:g} times the mode, ζ = "
+                                f"{ZETA_RESONANT:g}", "q4_experiments", digits=".3f"),
+        "eo_ratio": Number(float(metrics.eo_displacement(res) / metrics.eo_displacement(damp)),
+                           "-", f"skin displacement per newton at the mode, ζ = "
+                           f"{ZETA_RESONANT:g} over ζ = {ZETA_DAMPED:g}", "q4_experiments",
+                           digits=".0f"),
+    }
+
+
+def _supply_numbers(p, f_mode):
+    res_v = steady_state(_draft(p.replace(zeta=ZETA_RESONANT), "voltage"), f_mode)
+    damp_v = steady_state(_draft(p.replace(zeta=ZETA_DAMPED), "voltage"), f_mode)
+    low_loss_v = steady_state(_draft(p.replace(zeta=ZETA_RESONANT, f_n=50.0), "voltage"),
+                              f_mode)
+
+    def cost(st):
+        return float(st["supply"] / st.amplitude("x_skin") ** 2)
+
+    resonant_v = _draft(p.replace(zeta=ZETA_RESONANT), "voltage")
+    f_scan = f_mode * np.linspace(0.9, 1.1, 401)
+    eta_scan = metrics.supply_to_skin_efficiency(steady_state(resonant_v, f_scan))
+    # the peak itself, refined between the scan's neighbours of its largest point
+    k = int(np.clip(np.argmax(eta_scan), 1, f_scan.size - 2))
+    f_peak = optimize.minimize_scalar(
+        lambda f: -float(metrics.supply_to_skin_efficiency(steady_state(resonant_v, f))),
+        bounds=(f_scan[k - 1], f_scan[k + 1]), method="bounded",
+        options={"xatol": 1e-9 * f_mode}).x
+    detuned = {name: float(detuning_cost(p, name, DETUNING)[0])
+               for name in ("draft", "g1040003d")}
+    return {
+        "eta_resonant": Number(float(metrics.supply_to_skin_efficiency(res_v)), "-",
+                               f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, voltage "
+                               "drive", "battery_view", 100.0, "%", ".3f"),
+        "eta_peak_offset": Number(float(f_peak / f_mode - 1), "-",
+                                  "where the supply-to-skin efficiency peaks, relative to the "
+                                  "mode", "battery_view", 100.0, "%", ".1e"),
+        "same_frequency_ratio": Number(cost(damp_v) / cost(res_v), "-",
+                                       f"supply power for the same skin displacement at the "
+                                       f"mode, ζ = {ZETA_DAMPED:g} over ζ = {ZETA_RESONANT:g}",
+                                       "battery_view", digits=",.0f"),
+        "low_loss_ratio": Number(cost(low_loss_v) / cost(res_v), "-",
+                                 "the same, a light damper with its resonance at 50 Hz over "
+                                 "the resonant LRA, at the mode", "battery_view", digits=",.0f"),
+        "detuning_draft": Number(detuned["draft"], "-",
+                                 f"supply power for the same skin displacement "
+                                 f"{100 * DETUNING:g} % above the mode, over that at it, "
+                                 "the draft's LRA", "battery_view", digits=".1f"),
+        "detuning_real": Number(detuned["g1040003d"], "-",
+                                "the same for the G1040003D", "battery_view", digits=".2f"),
+    }
+
+
+def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, float]:
+    """What missing the mode costs an actuator in the phone, under a voltage drive.
+
+    Parameters
+    ----------
+    p : LRAParameters
+        The phone and the hand; the actuator's own values come from ``name``.
+    name : str
+        An actuator preset (:data:`lra_lib.actuators.ACTUATORS`).
+    detuning : array_like
+        Drive frequencies relative to the LRA's mode, minus 1 (0.05: 5 % above). [-]
+
+    Returns
+    -------
+    cost : ndarray
+        Supply power for the same skin displacement, over that at the mode. [-]
+    q_total : float
+        The mode's total quality factor, 1 / (2 ζ'), coil included. [-]
+    """
+    system = _draft(actuator(name, p), "voltage")
+    mode = model.modes(system)
+    f0 = mode.lra_frequency_hz
+    shifted = steady_state(system, f0 * (1 + np.asarray(detuning, dtype=float)))
+    at = steady_state(system, f0)
+    cost = (shifted["supply"] / shifted.amplitude("x_skin") ** 2) \
+        / (at["supply"] / at.amplitude("x_skin") ** 2)
+    return np.asarray(cost), 1 / (2 * mode.lra_damping_ratio)
+
+
+def _click_numbers(p, f_mode, condition="grasp"):
+    def just(z, fc):
+        event = haptic_event(_draft(p.replace(zeta=z), "voltage"), fc)
+        return event.scaled_to_envelope(float(threshold_displacement(fc, condition)))
+
+    band = np.geomspace(CLICK_BAND[0] * p.f_n, CLICK_BAND[1], 25)
+    resonant = just(ZETA_RESONANT, f_mode)
+    damped = np.array([just(ZETA_DAMPED, fc) for fc in band])
+    where = f"{band[0]:.0f}–{band[-1]:.0f} Hz"
+    return {
+        "click_resonant": Number(resonant, "J",
+                                 f"supply energy of a just-perceptible 4-cycle click at the "
+                                 f"mode ({condition} threshold), ζ = {ZETA_RESONANT:g}",
+                                 "battery_view", 1e6, "µJ", ".1f"),
+        "click_damped": Number(float(damped.min()), "J",
+                               f"the cheapest such click for ζ = {ZETA_DAMPED:g} over {where}",
+                               "battery_view", 1e6, "µJ", ".0f"),
+        "click_damped_hz": Number(float(band[np.argmin(damped)]), "Hz",
+                                  f"where that cheapest click is", "battery_view",
+                                  digits=".0f"),
+    }
+
+
+def _real_numbers(p):
+    real = actuator("g1040003d", p)
+    force = _draft(real)
+    f0 = model.modes(force).lra_frequency_hz
+    voltage = _draft(real, "voltage")
+    return {
+        "real_ee": Number(float(metrics.ee(steady_state(force, f0))), "-",
+                          "ee of the G1040003D at its mode in the phone", "real_lra",
+                          100.0, "%", ".4f"),
+        "real_eta": Number(float(metrics.supply_to_skin_efficiency(steady_state(voltage, f0))),
+                           "-", "supply to skin of the G1040003D at its mode", "real_lra",
+                           100.0, "%", ".4f"),
+    }
+
+
+def _hand_numbers(p):
+    rows = {}
+    for name in ("draft", "kelvin_voigt"):
+        system = networks.build(name, p).system()
+        rows[name] = float(metrics.ee(steady_state(system,
+                                                   model.modes(system).lra_frequency_hz)))
+    k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
+    system = networks.draft(p.replace(k_skin=k_high)).system()
+    return {
+        "parallel_over_series": Number(rows["kelvin_voigt"] / rows["draft"], "-",
+                                       "ee at the mode, Kelvin-Voigt skin over the draft's",
+                                       "hands", digits=".0f"),
+        "ee_stiff_skin": Number(float(metrics.ee(steady_state(
+            system, model.modes(system).lra_frequency_hz))), "-",
+            f"ee at the mode with K_skin = {k_high:g} N/m per contact", "hands", 100.0, "%",
+            ".2f"),
+    }
+
+
+def key_numbers(params: LRAParameters | None = None) -> dict[str, Number]:
+    """The numbers that carry the study's answer, for ``params``.
+
+    Parameters
+    ----------
+    params : LRAParameters, optional
+        The study's parameters; the draft's Table 1 by default. The damping
+        ratio is set to :data:`ZETA_RESONANT` and :data:`ZETA_DAMPED` where
+        the two LRAs are compared.
+
+    Returns
+    -------
+    dict of str -> Number
+        In the order of the book's chapters.
+    """
+    p = LRAParameters() if params is None else params
+    out, f_mode = _model_numbers(p)
+    out.update(_efficiency_numbers(p, f_mode))
+    out.update(_supply_numbers(p, f_mode))
+    out.update(_click_numbers(p, f_mode))
+    out.update(_real_numbers(p))
+    out.update(_hand_numbers(p))
+    return out
+
+
+#: The damping ratios of the summary figure: resonant, intermediate, not resonant. [-]
+SUMMARY_ZETAS = (0.01, 0.1, 1.0)
+
+
+def summary_curves(params: LRAParameters | None = None, zetas=SUMMARY_ZETAS,
+                   band=(75.0, 300.0), condition: str = "grasp") -> dict:
+    """The study's answer as curves against the drive frequency.
+
+    For each damping ratio: ee (force drive) and the supply-to-skin
+    efficiency (voltage drive) in the steady state, and the supply energy of
+    a just-perceptible 4-cycle click (voltage drive, ``condition``
+    threshold, scaled by its vibration envelope), over ``band`` [Hz].
+
+    Returns
+    -------
+    dict
+        ``frequency`` [Hz] and ``click_frequency`` [Hz]; ``ee``,
+        ``supply_to_skin_efficiency`` [-] and ``click_energy`` [J], each a
+        dict zeta -> array; ``mode_hz``, the LRA's mode [Hz].
+    """
+    p = LRAParameters() if params is None else params
+    f = np.geomspace(band[0], band[1], 600)
+    fc = np.geomspace(band[0], band[1], 41)
+    out = {"frequency": f, "click_frequency": fc, "mode_hz": _mode(p), "zetas": tuple(zetas),
+           "ee": {}, "supply_to_skin_efficiency": {}, "click_energy": {}}
+    for z in zetas:
+        q = p.replace(zeta=z)
+        out["ee"][z] = metrics.ee(steady_state(_draft(q), f))
+        out["supply_to_skin_efficiency"][z] = metrics.supply_to_skin_efficiency(
+            steady_state(_draft(q, "voltage"), f))
+        system = networks.draft(q.batch(f_n=np.full(fc.size, q.f_n)), "voltage").system()
+        events = haptic_events(system, fc)
+        out["click_energy"][z] = events.scaled_to_envelope(threshold_displacement(fc, condition))
+    return out

@@ -1,0 +1,153 @@
+"""The study's parameters, in one place for every chapter of the book, and its findings.
+
+A chapter's first code cell calls :func:`study_parameters`. By default it
+returns the draft's Table 1; ``make book SET="n_contact=2 m2=0.18"`` sets the
+environment variable ``LRA_SET`` to those overrides for the whole build, so
+every chapter computes with them, and :func:`banner` tells the reader on top
+of each page which values differ from the draft's.
+
+A chapter states its findings in hidden cells with :func:`check_findings`,
+each a condition and the sentence it backs. With the study's own parameters
+a finding that does not hold stops the build (the book must not say what its
+numbers do not show). With other parameters it is marked on its page and
+recorded, and ``python -m lra_lib.book build`` (what ``make book`` runs,
+:mod:`lra_lib.book.build`) reports, chapter by chapter, which findings do not
+hold for them.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+
+from ..parameters import LRAParameters
+
+__all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "banner", "show_banner",
+           "table_markdown", "show_table", "show_lines", "check_findings"]
+
+#: Environment variable holding the overrides, ``NAME=VALUE`` separated by
+#: spaces or commas.
+SET_ENV = "LRA_SET"
+#: Environment variable naming the file where a build records the findings
+#: that do not hold for its parameters.
+FINDINGS_ENV = "LRA_FINDINGS"
+
+
+def set_items(text: str | None = None) -> list[str]:
+    """The ``NAME=VALUE`` items of ``text`` (default: the ``LRA_SET`` variable)."""
+    text = os.environ.get(SET_ENV, "") if text is None else text
+    return [item for item in re.split(r"[\s,]+", text.strip()) if item]
+
+
+def study_parameters(text: str | None = None) -> LRAParameters:
+    """The study's parameters: the draft's, with the ``LRA_SET`` overrides.
+
+    Raises
+    ------
+    ValueError
+        If an override is malformed, unknown or invalid (the message says
+        which, and that it came from ``LRA_SET``).
+    """
+    try:
+        return LRAParameters.from_overrides(set_items(text))
+    except ValueError as exc:
+        raise ValueError(f"{SET_ENV}: {exc}") from None
+
+
+def banner(params: LRAParameters) -> str:
+    """Markdown for the top of a page: which parameters differ from the draft's.
+
+    Empty when none do.
+    """
+    diff = params.differences()
+    if not diff:
+        return ""
+    def value(name, v):
+        unit = LRAParameters.describe(name)["unit"]
+        unit = {"-": "", "ohm": "Ω"}.get(unit, unit)
+        return f"{v:g} {unit}" if unit else f"{v:g}"
+
+    items = "; ".join(f"{name} = {value(name, mine)} (draft: {value(name, draft)})"
+                      for name, (mine, draft) in diff.items())
+    return (":::{important}\nThis page is computed with parameters that differ from the "
+            f"draft's Table 1: {items}.\n:::")
+
+
+def show_banner(params: LRAParameters | None = None) -> None:
+    """Display :func:`banner` in a notebook, or nothing when no value differs."""
+    text = banner(study_parameters() if params is None else params)
+    if text:
+        from IPython.display import Markdown, display
+        display(Markdown(text))
+
+
+def table_markdown(header, rows, caption: str, name: str) -> str:
+    """A Markdown table with a numbered caption (MyST's ``table`` directive).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column titles.
+    rows : sequence of sequences
+        The cells, already formatted.
+    caption : str
+        The caption, after "Table N".
+    name : str
+        The label, for ``{numref}`` references.
+    """
+    lines = [f":::{{table}} {caption}", f":name: {name}", "",
+             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    lines.append(":::")
+    return "\n".join(lines)
+
+
+def show_table(header, rows, caption: str, name: str) -> None:
+    """Display :func:`table_markdown` in a notebook."""
+    from IPython.display import Markdown, display
+    display(Markdown(table_markdown(header, rows, caption, name)))
+
+
+def show_lines(lines, caption: str, name: str) -> None:
+    """Display a Markdown table given as lines (header, rule, rows) with a numbered caption."""
+    from IPython.display import Markdown, display
+    display(Markdown("\n".join([f":::{{table}} {caption}", f":name: {name}", "", *lines,
+                                 ":::"])))
+
+
+def check_findings(chapter: str, findings) -> None:
+    """Check a chapter's findings: each a ``(holds, statement)`` pair.
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter's name, e.g. ``"q1_model"``.
+    findings : iterable of (bool, str)
+        Each condition, and the sentence of the chapter it backs.
+
+    Nothing is shown when every finding holds; otherwise a warning box on
+    the page lists those that do not (it returns nothing, so that a cell
+    ending with it prints nothing).
+
+    Raises
+    ------
+    AssertionError
+        With the study's own parameters (no ``LRA_SET``), naming every
+        statement that does not hold: the build must stop.
+    """
+    failed = [statement for holds, statement in findings if not bool(holds)]
+    if not failed:
+        return
+    if not set_items():
+        raise AssertionError(f"{chapter}: these findings do not hold: " + "; ".join(failed))
+    record = os.environ.get(FINDINGS_ENV)
+    if record:
+        with open(record, "a") as fh:
+            for statement in failed:
+                fh.write(json.dumps({"chapter": chapter, "finding": statement}) + "\n")
+    from IPython.display import Markdown, display
+    items = "\n".join(f"- {statement}" for statement in failed)
+    display(Markdown(":::{warning}\nWith this page's parameters, these findings of the "
+                     f"chapter do not hold, and the text that states them is wrong here:\n\n"
+                     f"{items}\n:::"))
