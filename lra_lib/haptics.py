@@ -21,10 +21,9 @@ import scipy.linalg
 import scipy.signal
 
 from .checks import check_sampling, show
-from .drives import braked_burst, time_grid
 from .ledger import energy_ledger
 from .metrics import exceeds_stroke_limit, peak
-from .simulate import Trajectory, simulate
+from .simulate import Trajectory
 from .system import LinearSystem
 
 __all__ = ["EVENT_KINDS", "HapticEvent", "HapticEvents", "event_metrics", "haptic_event",
@@ -189,27 +188,40 @@ def _skin_signals(system):
     return system.roles.skin_displacement, system.roles.skin_velocity
 
 
-def ring_down_time(system: LinearSystem, time_constants: float = 7.0) -> float:
+def ring_down_time(system: LinearSystem, time_constants: float = 7.0):
     """``time_constants`` time constants of the slowest decaying mode. [s]
+
+    For a batch, one time per system (shape ``system.batch_shape``).
 
     Raises
     ------
     ValueError
         If no mode decays (a lossless system rings for ever).
     """
-    lam = np.linalg.eigvals(system.a)
+    a = system.a
+    return _ring_down_times(a.reshape((-1,) + a.shape[-2:]), time_constants).reshape(
+        system.batch_shape)[()]
+
+
+def _ring_down_times(a, time_constants=7.0):
+    """:func:`ring_down_time` of each system of a stack ``(k, n, n)``. [s]"""
+    lam = np.linalg.eigvals(a)
     # A rigid-body eigenvalue is 0 up to round-off, and a double one (a lossless
     # network's drift) splits into +-sqrt(eps) |A|: neither rings down.
-    decaying = -lam.real[lam.real < -1e-6 * np.abs(lam).max()]
-    if decaying.size == 0:
-        raise ValueError(f"{system.name} has no damping: its vibration never dies away")
-    return time_constants / decaying.min()
+    scale = np.abs(lam).max(axis=-1, keepdims=True)
+    decaying = np.where(lam.real < -1e-6 * scale, -lam.real, np.inf)
+    slowest = decaying.min(axis=-1)
+    if not np.all(np.isfinite(slowest)):
+        raise ValueError("the system has no damping: its vibration never dies away"
+                         if slowest.size == 1 else
+                         "a system of the batch has no damping: its vibration never dies away")
+    return time_constants / slowest
 
 
 def haptic_event(system: LinearSystem, frequency: float, kind: str = "burst",
                  n_cycles: float = 4, brake_cycles: float = 0, amplitude: float = 1.0,
                  dt: float = 1.0e-5) -> HapticEvent:
-    """Simulate one haptic event from rest and measure it.
+    """One haptic event from rest, measured: :func:`haptic_events`, a batch of one.
 
     Parameters
     ----------
@@ -226,38 +238,36 @@ def haptic_event(system: LinearSystem, frequency: float, kind: str = "burst",
     amplitude : float
         Drive amplitude, in the system's input unit (N, A or V).
     dt : float
-        Time step. [s]
+        The sample interval of the recorded motion (the envelope, the peaks,
+        the rise and decay times): ``1 / (f dt)`` samples a period, at least
+        16. The energies are exact whatever it is. [s]
 
     Returns
     -------
     HapticEvent
+        With every flow's energy over the event, and the sampled envelope.
     """
+    if system.batch_shape:
+        raise ValueError(f"haptic_event takes one system, got a batch of shape "
+                         f"{system.batch_shape}: use haptic_events")
+    _check_positive("frequency", frequency, "Hz")
+    _check_positive("dt", dt, "s")
     if kind not in EVENT_KINDS:
         raise ValueError(f"kind must be burst or pulse, got {kind!r}")
-    for name, value, low in (("frequency", frequency, "> 0 Hz"), ("amplitude", amplitude,
-                             f"> 0 {system.input_unit}"), ("n_cycles", n_cycles, "> 0"),
-                             ("brake_cycles", brake_cycles, ">= 0"), ("dt", dt, "> 0 s")):
-        ok = np.isfinite(value) and (value >= 0 if name == "brake_cycles" else value > 0)
-        if not ok:
-            raise ValueError(f"{name} must be finite and {low}, got {float(value):g}")
-    if kind == "burst":
-        drive_end = (n_cycles + brake_cycles) / frequency
-        if n_cycles / frequency < 2 * dt:
-            raise ValueError(f"a burst of {n_cycles:g} cycles at {frequency:g} Hz lasts "
-                             f"{n_cycles / frequency:.3g} s, shorter than two time steps of "
-                             f"{dt:g} s")
-    else:
-        drive_end = 0.5 / frequency
-        if drive_end < 2 * dt:
-            raise ValueError(f"a pulse of half a period at {frequency:g} Hz lasts "
-                             f"{drive_end:.3g} s, shorter than two time steps of {dt:g} s")
     check_sampling(frequency, dt, "the event's drive")
-    t = time_grid(drive_end + ring_down_time(system), dt)
-    if kind == "burst":
-        u = braked_burst(t, frequency, n_cycles, brake_cycles, amplitude)
-    else:
-        u = single_pulse(t, drive_end, amplitude)
-    return event_metrics(simulate(system, t, u), drive_end, frequency)
+    spp = max(16, int(round(1.0 / (float(frequency) * float(dt)))))
+    if kind == "burst" and n_cycles / frequency < 2 * dt:
+        raise ValueError(f"a burst of {n_cycles:g} cycles at {frequency:g} Hz lasts "
+                         f"{n_cycles / frequency:.3g} s, shorter than two time steps of "
+                         f"{dt:g} s")
+    events = haptic_events(system, frequency, n_cycles, brake_cycles, amplitude, spp,
+                           kind=kind, flows="all", record=True)
+    one = {k: float(np.asarray(getattr(events, k))) for k in (
+        "input_energy", "peak_skin_displacement", "peak_skin_velocity", "peak_envelope",
+        "peak_stroke", "rise_time", "decay_time", "drive_end")}
+    return HapticEvent(flows={k: float(np.asarray(v)) for k, v in events.flows.items()},
+                       exceeds_stroke_limit=bool(events.exceeds_stroke_limit),
+                       t=events.t, envelope=events.envelope, **one)
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,41 +278,78 @@ class HapticEvents:
     ----------
     input_energy : ndarray
         Energy the balance's sources delivered over the event (the supply's,
-        or the actuator's work for a force drive), exact for the sine. [J]
+        or the actuator's work for a force drive), exact. [J]
     peak_envelope : ndarray
         Largest value of the skin's vibration envelope. [m]
-    peak_skin_displacement, peak_stroke : ndarray
-        Largest sampled ``|x|`` of the skin and of the stroke. [m]
+    peak_skin_displacement, peak_skin_velocity, peak_stroke : ndarray
+        Largest ``|x|`` and ``|v|`` of the skin and ``|x_moving - x_housing|``,
+        the sampled peak refined by a parabola. [m, m/s, m]
     exceeds_stroke_limit : ndarray of bool
     rise_time, decay_time : ndarray
         As :class:`HapticEvent`'s. [s]
     frequency : ndarray
         Each event's frequency. [Hz]
+    drive_end : ndarray
+        When each drive (and its brake) ends. [s]
+    flows : dict of str -> ndarray, optional
+        Every flow's energy over the whole event, ring-down included
+        (``flows="all"``). [J]
+    t, envelope : ndarray, optional
+        For a single event recorded (``record=True``): the sample times and
+        the skin displacement's envelope. [s, m]
     """
 
     input_energy: np.ndarray
     peak_envelope: np.ndarray
     peak_skin_displacement: np.ndarray
+    peak_skin_velocity: np.ndarray
     peak_stroke: np.ndarray
     exceeds_stroke_limit: np.ndarray
     rise_time: np.ndarray
     decay_time: np.ndarray
     frequency: np.ndarray
+    drive_end: np.ndarray
+    flows: dict | None = None
+    t: np.ndarray | None = None
+    envelope: np.ndarray | None = None
 
     def scaled_to_envelope(self, displacement) -> np.ndarray:
         """Input energy of each event scaled to a peak vibration envelope. [J]"""
         return self.input_energy * (np.asarray(displacement) / self.peak_envelope) ** 2
 
 
-def _augmented(a, b, omega, gain):
-    """``d/dt [x, sin, cos] = [[A, gain B e1^T], [0, Omega]] [x, sin, cos]``."""
+def _check_positive(name, value, unit=""):
+    if not (np.all(np.isfinite(value)) and np.all(np.asarray(value) > 0)):
+        raise ValueError(f"{name} must be finite and > 0{' ' + unit if unit else ''}, "
+                         f"got {show(np.asarray(value).flat[0])}")
+
+
+def _augmented(a, b, omega, sine_gain, cosine_gain):
+    """``d/dt [x, s, c] = [[A, B (g_s s + g_c c)], [0, Omega]] [x, s, c]``.
+
+    The oscillator ``(s, c)`` starts at ``(0, 1)``: the drive is
+    ``g_s sin(omega t) + g_c cos(omega t)``; a rectangular pulse is ``g_c``
+    with ``omega = 0``.
+    """
     n = a.shape[-1]
     m = np.zeros(a.shape[:-2] + (n + 2, n + 2))
     m[..., :n, :n] = a
-    m[..., :n, n] = gain * b[..., :, 0]
+    m[..., :n, n] = sine_gain * b[..., :, 0]
+    m[..., :n, n + 1] = cosine_gain * b[..., :, 0]
     m[..., n, n + 1] = omega
     m[..., n + 1, n] = -omega
     return m
+
+
+def _input_map(n, count, omega, sine_gain, cosine_gain):
+    """z = [x, s, c] -> w = [x, u, du/dt] with the drive of :func:`_augmented`."""
+    t_map = np.zeros((count, n + 2, n + 2))
+    t_map[:, :n, :n] = np.eye(n)
+    t_map[:, n, n] = sine_gain
+    t_map[:, n, n + 1] = cosine_gain
+    t_map[:, n + 1, n] = -cosine_gain * omega
+    t_map[:, n + 1, n + 1] = sine_gain * omega
+    return t_map
 
 
 def _step_weight(m, q, dt):
@@ -310,17 +357,19 @@ def _step_weight(m, q, dt):
 
     Van Loan's block exponential over a step short enough that no mode
     grows by more than e (a coil's electrical pole is fast), then doubled up
-    to ``dt``: ``W(2h) = W(h) + E(h)^T W(h) E(h)``.
+    to ``dt``: ``W(2h) = W(h) + E(h)^T W(h) E(h)``. ``q`` may carry a flows
+    axis before its last two: ``(events, flows, k, k)``.
     """
     k = m.shape[-1]
     rate = np.max(np.abs(m).sum(axis=-2), axis=-1)     # the 1-norm bounds every |lambda|
     doublings = int(max(0, np.ceil(np.log2(max(1e-300, float(np.max(rate * dt)))))))
     h = dt / 2**doublings
-    big = np.zeros(m.shape[:-2] + (2 * k, 2 * k))
-    big[..., :k, :k] = -np.swapaxes(m, -1, -2)
+    mq = np.broadcast_to(m[:, None], q.shape)
+    big = np.zeros(q.shape[:-2] + (2 * k, 2 * k))
+    big[..., :k, :k] = -np.swapaxes(mq, -1, -2)
     big[..., :k, k:] = q
-    big[..., k:, k:] = m
-    e = scipy.linalg.expm(big * h[..., None, None])
+    big[..., k:, k:] = mq
+    e = scipy.linalg.expm(big * np.asarray(h)[:, None, None, None])
     step = e[..., k:, k:]
     w = np.swapaxes(step, -1, -2) @ e[..., :k, k:]
     for _ in range(doublings):
@@ -329,33 +378,26 @@ def _step_weight(m, q, dt):
     return (w + np.swapaxes(w, -1, -2)) / 2
 
 
-def _ring_down_periods(a, f, time_constants=7.0):
-    """:func:`ring_down_time` of each system of a stack, in periods of ``f``."""
-    lam = np.linalg.eigvals(a)
-    scale = np.abs(lam).max(axis=-1, keepdims=True)
-    decaying = np.where(lam.real < -1e-6 * scale, -lam.real, np.inf)
-    slowest = decaying.min(axis=-1)
-    if not np.all(np.isfinite(slowest)):
-        raise ValueError("a system of the batch has no damping: its vibration never dies away")
-    return time_constants / slowest * f
-
-
 def _outputs(step, c, z0, n_steps, weight=None, block=32):
     """``c z_k`` for ``k = 0 .. n_steps - 1`` along ``z_{k+1} = step z_k``, the state
-    after ``n_steps``, and ``sum_k z_k^T weight z_k`` (0 without a weight).
+    after ``n_steps``, and ``sum_k z_k^T weight_f z_k`` for each flow ``f`` of
+    ``weight`` (events, flows, k, k) (0 without a weight).
 
     The states are not formed: block starts follow ``step^block``, and each
     output within a block is one row of ``c step^j`` times its start.
     """
+    if n_steps == 0:
+        return np.zeros(c.shape[:-2] + (0, c.shape[-2])), z0, 0.0
     block = max(1, min(block, n_steps))
     n_full, rest = divmod(n_steps, block)
     n_blocks = n_full + (rest > 0)
     g = [c]
     power = np.broadcast_to(np.eye(step.shape[-1]), step.shape)
-    cumulative = [np.zeros(step.shape)] if weight is not None else None
+    cumulative = [np.zeros(weight.shape)] if weight is not None else None
     for j in range(1, block + 1):
         if weight is not None:
-            cumulative.append(cumulative[-1] + np.swapaxes(power, -1, -2) @ weight @ power)
+            cumulative.append(cumulative[-1] + np.swapaxes(power, -1, -2)[:, None]
+                              @ weight @ power[:, None])
         power = power @ step
         if j < block:
             g.append(c @ power)
@@ -376,28 +418,30 @@ def _outputs(step, c, z0, n_steps, weight=None, block=32):
     energy = 0.0
     if weight is not None:
         full = starts[..., :n_full, :]
-        energy = np.einsum("...bi,...ij,...bj->...", full, cumulative[block], full)
+        energy = np.einsum("ebi,efij,ebj->ef", full, cumulative[block], full)
         if rest:
             tail = starts[..., n_full, :]
-            energy = energy + np.einsum("...i,...ij,...j->...", tail, cumulative[rest], tail)
+            energy = energy + np.einsum("ei,efij,ej->ef", tail, cumulative[rest], tail)
     return out, last, energy
 
 
 def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                   brake_cycles: float = 0, amplitude: float = 1.0,
-                  samples_per_period: int = 32, batch: int = 512) -> HapticEvents:
-    """Many tone bursts at once: one per system of a batch, each at its own frequency.
+                  samples_per_period: int = 32, batch: int = 512, *, kind: str = "burst",
+                  flows: str = "sources", record: bool = False) -> HapticEvents:
+    """Haptic events from rest: one per system of a batch, each at its own frequency.
 
-    The same events as :func:`haptic_event` (``kind="burst"``), computed
-    without sampling the drive: a sine is the output of an oscillator, so
-    the system with the oscillator's two states added is autonomous and its
-    exact step over any interval is one matrix exponential. Each event is
-    sampled ``samples_per_period`` times per period of its own frequency
-    (the drive's and the brake's ends fall on samples), for the drive, the
-    brake and a ring-down of :func:`ring_down_time` (the batch's longest,
-    in periods); the energy is the exact integral of the sources' power
-    over the drive and the brake (Van Loan), and the envelope is
-    :func:`event_metrics`'s, from the sampled skin displacement.
+    The one engine for events: a single event (:func:`haptic_event`) is a
+    batch of one. The drive is not sampled: a sine is the output of an
+    oscillator (and a rectangular pulse of a constant), so the system with
+    the oscillator's two states added is autonomous and its exact step over
+    any interval is one matrix exponential. Each event is sampled
+    ``samples_per_period`` times per period of its own frequency for the
+    drive, the brake and a ring-down of :func:`ring_down_time` (the batch's
+    longest, in periods); a drive or brake that ends between samples ends
+    with a shorter step, exactly. The energies are the exact integrals of the
+    flows' powers (Van Loan), and the envelope is :func:`vibration_envelope`
+    of the sampled skin displacement.
 
     Parameters
     ----------
@@ -407,14 +451,20 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     frequency : array_like
         Each event's frequency, broadcast against the batch. [Hz]
     n_cycles, brake_cycles : float
-        Cycles of drive and of antiphase braking; multiples of
-        ``1 / samples_per_period``. [-]
+        Cycles of drive and of antiphase braking (a burst). [-]
     amplitude : float
         The drive's amplitude, in its unit (N, A or V).
     samples_per_period : int
         Samples per period of each event's frequency, >= 16. [-]
     batch : int
         Events computed at once (memory: about ``batch`` x samples x 100 bytes).
+    kind : str
+        ``"burst"`` or ``"pulse"`` (one rectangular pulse of half a period).
+    flows : str
+        ``"sources"`` (the input energy only, the default) or ``"all"``: every
+        flow's energy over the whole event, in ``HapticEvents.flows``.
+    record : bool
+        Keep the sample times and the envelope (one event only).
 
     Returns
     -------
@@ -425,10 +475,10 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     ------
     ValueError
         For a system without skin, a frequency, amplitude or cycle count
-        that is not finite and positive, cycles that do not fall on samples,
-        fewer than 16 samples per period, or an undamped system.
+        that is not finite and positive, fewer than 16 samples per period,
+        an undamped system, or ``record`` for more than one event.
     """
-    skin, _ = _skin_signals(system)
+    _skin_signals(system)
     shape = system.batch_shape
     f = np.asarray(frequency, dtype=float)
     try:
@@ -440,6 +490,10 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                          f"got shape {f.shape}")
     if not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise ValueError("frequency must be finite and > 0 Hz")
+    if kind not in EVENT_KINDS:
+        raise ValueError(f"kind must be burst or pulse, got {kind!r}")
+    if flows not in ("sources", "all"):
+        raise ValueError(f"flows must be 'sources' or 'all', got {flows!r}")
     for name, value, low in (("amplitude", amplitude, "> 0"), ("n_cycles", n_cycles, "> 0"),
                              ("brake_cycles", brake_cycles, ">= 0")):
         ok = np.isfinite(value) and (value >= 0 if name == "brake_cycles" else value > 0)
@@ -449,25 +503,33 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
             samples_per_period, (int, np.integer)) or samples_per_period < 16:
         raise ValueError(f"samples_per_period must be an integer >= 16, got "
                          f"{samples_per_period!r}")
+    if record and f.size != 1:
+        raise ValueError("record=True keeps the samples of one event: give one system")
     spp = int(samples_per_period)
-    n_drive, n_brake = n_cycles * spp, brake_cycles * spp
-    if abs(n_drive - round(n_drive)) > 1e-9 or abs(n_brake - round(n_brake)) > 1e-9:
-        raise ValueError(f"n_cycles and brake_cycles must be multiples of 1/{spp} "
-                         f"(the events are sampled {spp} times a period)")
-    n_drive, n_brake = int(round(n_drive)), int(round(n_brake))
+    amplitude = float(amplitude)
+    if kind == "burst":
+        # (sine gain, cosine gain, oscillating, length in periods)
+        phases = [(amplitude, 0.0, True, float(n_cycles)),
+                  (-amplitude, 0.0, True, float(brake_cycles))]
+        end_periods = float(n_cycles) + float(brake_cycles)
+    else:
+        phases = [(0.0, amplitude, False, 0.5)]
+        end_periods = 0.5
     flat_f = f.reshape(-1)
     size = flat_f.size
     a_all = np.broadcast_to(system.a, shape + system.a.shape[-2:]).reshape(
         (-1,) + system.a.shape[-2:])
-    ring = _ring_down_periods(a_all, flat_f)
+    ring = _ring_down_times(a_all) * flat_f                 # in periods
     # events of similar ring-down computed together: each batch as long as its longest
     order = np.argsort(ring, kind="stable")
     groups = [order[lo:lo + batch] for lo in range(0, size, batch)]
+    names = list(system.sources) if flows == "sources" else list(system.flows)
 
     def run(idx):
         n_ring = int(np.ceil(ring[idx].max() * spp))
-        return _event_batch(system, shape, idx, flat_f[idx], skin, amplitude, spp,
-                            n_drive, n_brake, n_ring)
+        return _event_batch(system, shape, idx, flat_f[idx], spp,
+                            phases + [(0.0, 0.0, True, n_ring / spp)], end_periods, names,
+                            record)
 
     # numpy's and scipy's kernels release the GIL: one thread per core
     with concurrent.futures.ThreadPoolExecutor(min(len(groups), os.cpu_count() or 1)) as pool:
@@ -475,63 +537,96 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     where = np.concatenate(groups)
     merged = {}
     for k in results[0]:
-        values = np.empty(size)
+        if k in ("t", "envelope"):
+            continue
+        values = np.empty((size,) + results[0][k].shape[1:])
         values[where] = np.concatenate([r[k] for r in results])
-        merged[k] = values.reshape(shape)
-    return HapticEvents(exceeds_stroke_limit=exceeds_stroke_limit(system, merged["peak_stroke"]),
-                        frequency=f, **merged)
+        merged[k] = values.reshape(shape + results[0][k].shape[1:])
+    energies = merged.pop("energies")
+    by_flow = {name: energies[..., i] for i, name in enumerate(names)}
+    input_energy = sum(by_flow[k] for k in system.sources)
+    extra = {}
+    if record:
+        extra = dict(t=results[0]["t"][0], envelope=results[0]["envelope"][0])
+    return HapticEvents(input_energy=input_energy,
+                        exceeds_stroke_limit=exceeds_stroke_limit(system, merged["peak_stroke"]),
+                        frequency=f, flows=by_flow if flows == "all" else None, **merged,
+                        **extra)
 
 
-def _event_batch(system, shape, idx, f, skin, amplitude, spp, n_drive, n_brake, n_ring):
+def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record):
     """One batch of :func:`haptic_events`: flat indices ``idx`` of the systems."""
     a = np.broadcast_to(system.a, shape + system.a.shape[-2:]).reshape(
         (-1,) + system.a.shape[-2:])[idx]
     b = np.broadcast_to(system.b, shape + system.b.shape[-2:]).reshape(
         (-1,) + system.b.shape[-2:])[idx]
-    n = a.shape[-1]
+    n, count = a.shape[-1], len(idx)
     omega = 2 * np.pi * f
     dt = 1.0 / (spp * f)
-    # the sources' power as a form on z = [x, sin, cos]: w = [x, u, du/dt]
-    q_w = system.flow_matrices(list(system.sources)).sum(axis=-3)
-    q_w = np.broadcast_to(q_w, shape + q_w.shape[-2:]).reshape((-1,) + q_w.shape[-2:])[idx]
-    c_w = system.signal_vectors([skin, "stroke"])
+    # the flows' powers as forms on z = [x, sin, cos]: w = [x, u, du/dt]
+    q_w = system.flow_matrices(names)
+    q_w = np.broadcast_to(q_w, shape + q_w.shape[-3:]).reshape((-1,) + q_w.shape[-3:])[idx]
+    skin, skin_v = _skin_signals(system)
+    c_w = system.signal_vectors([skin, "stroke", skin_v])
     c_w = np.broadcast_to(c_w, shape + c_w.shape[-2:]).reshape((-1,) + c_w.shape[-2:])[idx]
-    z = np.zeros((len(idx), n + 2))
+    z = np.zeros((count, n + 2))
     z[:, n + 1] = 1.0                                  # sin(0) = 0, cos(0) = 1
-    energy = np.zeros(len(idx))
-    records = []
-    for gain, steps in ((amplitude, n_drive), (-amplitude, n_brake), (0.0, n_ring)):
-        if steps == 0:
+    energy = np.zeros((count, len(names)))
+    records, offsets, start = [], [], 0.0
+    for sine_gain, cosine_gain, oscillating, periods in phases:
+        steps = periods * spp
+        full = int(np.floor(steps + 1e-9))
+        part = steps - full if steps - full > 1e-9 else 0.0
+        if full == 0 and not part:
             continue
-        m = _augmented(a, b, omega, gain)
-        t_map = np.zeros((len(idx), n + 2, n + 2))   # z -> w
-        t_map[:, :n, :n] = np.eye(n)
-        t_map[:, n, n] = gain
-        t_map[:, n + 1, n + 1] = gain * omega
-        weight = None
-        if gain:
-            q_z = np.swapaxes(t_map, -1, -2) @ q_w @ t_map
-            weight = _step_weight(m, q_z, dt)
+        om = omega if oscillating else np.zeros_like(omega)
+        m = _augmented(a, b, om, sine_gain, cosine_gain)
+        t_map = _input_map(n, count, om, sine_gain, cosine_gain)
+        driven = bool(sine_gain or cosine_gain)
+        sources_only = len(names) == len(system.sources)
+        weigh = driven or not sources_only
+        q_z = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None] if weigh else None
         c_z = c_w @ t_map
-        step = scipy.linalg.expm(m * dt[:, None, None])
-        out, z, e = _outputs(step, c_z, z, steps, weight)
-        energy = energy + e
-        records.append(out)
-    rec = np.concatenate(records, axis=-2)             # (events, samples, [skin, stroke])
-    rec = np.concatenate([rec, np.einsum("ekz,ez->ek", c_w @ _to_w(n, len(idx)), z)[:, None]],
-                         axis=-2)
-    x, stroke = rec[..., 0], rec[..., 1]
-    # event_metrics' envelope; in units of each event's own sample interval the
-    # cut-off f/3 is the same for every event, so one filter serves the batch
+        if full:
+            step = scipy.linalg.expm(m * dt[:, None, None])
+            weight = _step_weight(m, q_z, dt) if weigh else None
+            out, z, e = _outputs(step, c_z, z, full, weight)
+            energy = energy + e
+            records.append(out)
+            offsets.append(start + np.arange(full))
+        if part:
+            # the phase ends between samples: one shorter step, exact
+            records.append(np.einsum("ekz,ez->ek", c_z, z)[:, None])
+            offsets.append(np.array([start + full]))
+            h = part * dt
+            if weigh:
+                w = _step_weight(m, q_z, h)
+                energy = energy + np.einsum("ei,efij,ej->ef", z, w, z)
+            z = np.einsum("eij,ej->ei", scipy.linalg.expm(m * h[:, None, None]), z)
+        start += steps
+    rest = _input_map(n, count, omega, 0.0, 0.0)       # the drive off: the states only
+    records.append(np.einsum("ekz,ez->ek", c_w @ rest, z)[:, None])
+    offsets.append(np.array([start]))
+    rec = np.concatenate(records, axis=-2)             # (events, samples, [skin, stroke, v])
+    t = np.concatenate(offsets)[None, :] * dt[:, None]
+    x, stroke, v = rec[..., 0], rec[..., 1], rec[..., 2]
+    # in units of each event's own sample interval the cut-off f/3 is the same
+    # for every event, so one filter serves the batch
     env = vibration_envelope(x, 1.0, 1.0 / spp)
     top = env.max(axis=-1)
     above10, above90 = env >= 0.1 * top[:, None], env >= 0.9 * top[:, None]
-    rise = (np.argmax(above90, axis=-1) - np.argmax(above10, axis=-1)) * dt
-    last10 = env.shape[-1] - 1 - np.argmax(above10[:, ::-1], axis=-1)
-    decay = np.maximum(last10 - (n_drive + n_brake), 0) * dt
-    return dict(input_energy=energy, peak_envelope=top,
-                peak_skin_displacement=_interpolated_peak(x),
-                peak_stroke=_interpolated_peak(stroke), rise_time=rise, decay_time=decay)
+    rows = np.arange(count)
+    rise = t[rows, np.argmax(above90, axis=-1)] - t[rows, np.argmax(above10, axis=-1)]
+    last10 = t[rows, env.shape[-1] - 1 - np.argmax(above10[:, ::-1], axis=-1)]
+    drive_end = end_periods / f
+    out = dict(energies=energy, peak_envelope=top,
+               peak_skin_displacement=_interpolated_peak(x),
+               peak_skin_velocity=_interpolated_peak(v), peak_stroke=_interpolated_peak(stroke),
+               rise_time=rise, decay_time=np.maximum(last10 - drive_end, 0.0),
+               drive_end=drive_end)
+    if record:
+        out.update(t=t, envelope=env)
+    return out
 
 
 def _interpolated_peak(r):
@@ -545,10 +640,3 @@ def _interpolated_peak(r):
         refined = y1 - (y2 - y0) ** 2 / (8 * curvature)
     ok = (curvature < 0) & (refined >= y1)
     return np.where(ok, refined, np.maximum(y1, np.abs(r).max(axis=-1, keepdims=True)))[..., 0]
-
-
-def _to_w(n, count):
-    """z -> w with the drive off: the states only."""
-    t_map = np.zeros((count, n + 2, n + 2))
-    t_map[:, :n, :n] = np.eye(n)
-    return t_map

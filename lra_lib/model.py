@@ -105,34 +105,51 @@ def modes(system: LinearSystem) -> Modes:
     if not np.all(np.isfinite(a)):
         raise ValueError(f"the state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
-    lam, vec = scipy.linalg.eig(a)
-    scale = np.max(np.abs(lam))
-    lam = np.where(np.abs(lam) < 1e-10 * scale, 0.0, lam)
-    lam = np.where(np.abs(lam.imag) < 1e-12 * scale, lam.real + 0j, lam)
+    lam, vec = np.linalg.eig(a)
+    lam = _snapped(lam)
     order = np.lexsort((lam.imag, np.abs(lam)))
     lam, vec = lam[order], vec[:, order]
-
+    share, lra_index = _recognised(lam, vec, system)
     absl = np.abs(lam)
     with np.errstate(invalid="ignore", divide="ignore"):
         zeta = np.where(absl > 0, -lam.real / np.where(absl > 0, absl, 1), np.nan)
     kind = tuple("rigid-body" if v == 0 else
                  ("oscillatory" if v.imag != 0 else "overdamped") for v in lam)
-
-    n = system.n_states
-    w = np.zeros((n + 2, n), dtype=complex)
-    w[:n] = vec
-    stores = system.store_matrices()
-    energy = np.real(np.einsum("im,sij,jm->sm", w.conj(), stores, w))
-    names = list(system.stores)
-    own = sum(energy[names.index(k)] for k in system.roles.resonator)
-    total = energy.sum(axis=0)
-    share = np.where((total > 0) & (absl > 0), own / np.where(total > 0, total, 1), 0.0)
-    candidates = np.where(lam.imag >= 0, share, -1.0)
-    lra_index = int(np.argmax(candidates))
     return Modes(eigenvalues=lam, frequency_hz=absl / (2 * np.pi),
                  damped_frequency_hz=np.abs(lam.imag) / (2 * np.pi),
                  damping_ratio=zeta, kind=kind, resonator_share=share,
-                 lra_index=lra_index)
+                 lra_index=int(lra_index))
+
+
+def _snapped(lam):
+    """Eigenvalues with round-off removed: a rigid-body one exactly 0, a real one real.
+
+    Relative to the largest eigenvalue of each system (the last axis).
+    """
+    scale = np.max(np.abs(lam), axis=-1, keepdims=True)
+    lam = np.where(np.abs(lam) < 1e-10 * scale, 0.0, lam)
+    return np.where(np.abs(lam.imag) < 1e-12 * scale, lam.real + 0j, lam)
+
+
+def _recognised(lam, vec, system):
+    """The one recogniser of the actuator's mode, for one system or a batch.
+
+    Returns each mode's share of its stored energy held by the actuator's own
+    mass and spring (0 for a rigid-body mode), and the index of the
+    actuator's mode: the largest share, of a complex pair the member with
+    positive imaginary part.
+    """
+    n = system.n_states
+    w = np.zeros(vec.shape[:-2] + (n + 2, n), dtype=complex)
+    w[..., :n, :] = vec
+    stores = system.store_matrices()
+    energy = np.real(np.einsum("...im,...sij,...jm->...sm", w.conj(), stores, w))
+    names = list(system.stores)
+    own = sum(energy[..., names.index(k), :] for k in system.roles.resonator)
+    total = energy.sum(axis=-2)
+    share = np.where((total > 0) & (lam != 0), own / np.where(total > 0, total, 1), 0.0)
+    candidates = np.where(lam.imag >= 0, share, -1.0)
+    return share, np.argmax(candidates, axis=-1)
 
 
 def lra_modes(system: LinearSystem):
@@ -162,22 +179,9 @@ def lra_modes(system: LinearSystem):
         raise ValueError(f"a state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
     lam, vec = np.linalg.eig(a)
-    n = system.n_states
-    w = np.zeros(vec.shape[:-2] + (n + 2, n), dtype=complex)
-    w[..., :n, :] = vec
-    stores = system.store_matrices()
-    energy = np.real(np.einsum("...im,...sij,...jm->...sm", w.conj(), stores, w))
-    names = list(system.stores)
-    own = sum(energy[..., names.index(k), :] for k in system.roles.resonator)
-    total = energy.sum(axis=-2)
-    absl = np.abs(lam)
-    scale = absl.max(axis=-1, keepdims=True)
-    moving = absl > 1e-10 * scale
-    share = np.where((total > 0) & moving, own / np.where(total > 0, total, 1), 0.0)
-    # of a complex pair, the member with Im >= 0, as modes() does
-    candidates = np.where(lam.imag >= -1e-12 * scale, share, -1.0)
-    k = np.argmax(candidates, axis=-1)[..., None]
-    chosen = np.take_along_axis(lam, k, axis=-1)[..., 0]
+    lam = _snapped(lam)
+    _, k = _recognised(lam, vec, system)
+    chosen = np.take_along_axis(lam, k[..., None], axis=-1)[..., 0]
     f = np.abs(chosen) / (2 * np.pi)
     with np.errstate(invalid="ignore", divide="ignore"):
         zeta = -chosen.real / np.abs(chosen)

@@ -13,6 +13,15 @@ def voltage(p=None):
     return networks.draft(p, "voltage").system()
 
 
+def sampled_event(system, f, n_cycles=4, brake_cycles=0, amplitude=1.0, dt=1e-5):
+    """The independent method: the drive sampled on a grid, simulated (first-order
+    hold) and measured by event_metrics."""
+    drive_end = (n_cycles + brake_cycles) / f
+    t = drives.time_grid(drive_end + ring_down_time(system), dt)
+    u = drives.braked_burst(t, f, n_cycles, brake_cycles, amplitude)
+    return event_metrics(simulate(system, t, u), drive_end, f)
+
+
 def test_braked_burst_shape():
     t = drives.time_grid(0.05, 1e-5)
     f = 150.0
@@ -128,35 +137,66 @@ BATCH_Z, BATCH_M2 = np.array([0.01, 0.1, 1.0]), np.array([0.1, 0.225, 0.45])
 
 @pytest.mark.parametrize("drive", ["force", "voltage"])
 @pytest.mark.parametrize("brake", [0, 2])
-def test_batched_events_equal_single_events(drive, brake):
+def test_batched_events_equal_sampled_simulations(drive, brake):
     p = LRAParameters()
     system = networks.draft(p.batch(zeta=BATCH_Z, m2=BATCH_M2), drive).system()
     f, _ = _model.lra_modes(system)
     events = haptic_events(system, f, brake_cycles=brake, amplitude=2.0)
     for i in range(3):
-        one = haptic_event(networks.draft(p.replace(zeta=BATCH_Z[i], m2=BATCH_M2[i]),
-                                          drive).system(), f[i], brake_cycles=brake,
-                           amplitude=2.0)
-        # the single event samples the drive every 1e-5 s (first-order hold):
-        # its energy is second-order close to the batched one's, which is exact
+        one = sampled_event(networks.draft(p.replace(zeta=BATCH_Z[i], m2=BATCH_M2[i]),
+                                           drive).system(), f[i], brake_cycles=brake,
+                            amplitude=2.0)
+        # the simulation samples the drive every 1e-5 s (first-order hold):
+        # its energy is second-order close to the engine's, which is exact
         assert events.input_energy[i] == pytest.approx(one.input_energy, rel=5e-5)
         assert events.peak_envelope[i] == pytest.approx(one.peak_envelope, rel=1e-3)
         assert events.peak_stroke[i] == pytest.approx(one.peak_stroke, rel=1e-3)
+        assert events.peak_skin_velocity[i] == pytest.approx(one.peak_skin_velocity, rel=1e-3)
         dt = 1 / (32 * f[i])
         assert abs(events.rise_time[i] - one.rise_time) <= 2 * dt
         assert abs(events.decay_time[i] - one.decay_time) <= 2 * dt
 
 
-def test_batched_energy_is_the_limit_of_finer_sampling():
+def test_exact_energy_is_the_limit_of_finer_sampling():
     p = LRAParameters(zeta=0.05)
     system = networks.draft(p, "voltage").system()
     f = _model.modes(system).lra_frequency_hz
     exact = haptic_events(system, f).input_energy
-    coarse = haptic_event(system, f, dt=1e-5).input_energy
-    fine = haptic_event(system, f, dt=2.5e-6).input_energy
+    coarse = sampled_event(system, f, dt=1e-5).input_energy
+    fine = sampled_event(system, f, dt=2.5e-6).input_energy
     # second order in dt: a quarter of the step, a sixteenth of the error
     assert abs(fine - exact) < abs(coarse - exact) / 8
     assert fine == pytest.approx(float(exact), rel=2e-6)
+    # the single event is the batch of one, every flow's energy exact
+    one = haptic_event(system, f)
+    assert one.input_energy == pytest.approx(float(exact), rel=1e-12)
+    losses = sum(one.flows[k] for k in system.losses)
+    assert losses == pytest.approx(one.input_energy, rel=1e-6)    # all of it dissipated
+
+
+def test_a_drive_that_ends_between_samples():
+    # 4.01 cycles end between the 32 samples a period: one shorter step, exact
+    system = voltage(LRAParameters(zeta=0.05))
+    f = 151.67
+    events = haptic_events(system, f, n_cycles=4.01, brake_cycles=1.003)
+    one = sampled_event(system, f, n_cycles=4.01, brake_cycles=1.003, dt=2.5e-6)
+    assert float(events.input_energy) == pytest.approx(one.input_energy, rel=2e-5)
+    assert float(events.drive_end) == pytest.approx(5.013 / f, rel=1e-12)
+    assert float(events.decay_time) == pytest.approx(one.decay_time, abs=2 / (32 * f))
+
+
+def test_a_pulse_event_against_a_sampled_pulse():
+    from lra_lib.haptics import single_pulse as pulse
+
+    system = voltage(LRAParameters(zeta=0.05))
+    f = 151.67
+    e = haptic_event(system, f, kind="pulse", amplitude=2.0, dt=2e-6)
+    width = 0.5 / f
+    t = drives.time_grid(width + ring_down_time(system), 2e-6)
+    sampled = event_metrics(simulate(system, t, pulse(t, width, 2.0)), width, f)
+    # the sampled pulse's edges are ramps of one step (first-order hold)
+    assert e.input_energy == pytest.approx(sampled.input_energy, rel=2e-3)
+    assert e.peak_envelope == pytest.approx(sampled.peak_envelope, rel=2e-3)
 
 
 def test_batched_events_keep_the_batch_shape_and_order():
@@ -183,15 +223,21 @@ def test_vibration_envelope_of_a_known_burst():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(n_cycles=4.01), "multiples of 1/32"),
+    (dict(n_cycles=0.0), "n_cycles must be finite and > 0"),
+    (dict(kind="chirp"), "kind must be burst or pulse"),
+    (dict(flows="some"), "flows must be"),
+    (dict(record=True, frequency=[150.0, 151.0]), "one event"),
     (dict(samples_per_period=8), "integer >= 16"),
     (dict(amplitude=0.0), "amplitude must be finite and > 0"),
     (dict(brake_cycles=-1), "brake_cycles must be finite"),
 ])
 def test_batched_events_refuse_bad_arguments(kwargs, match):
     system = networks.draft(LRAParameters(), "voltage").system()
+    kwargs = {"frequency": 150.0, **kwargs}
+    if np.ndim(kwargs["frequency"]):
+        system = networks.draft(LRAParameters().batch(zeta=[0.01, 0.1]), "voltage").system()
     with pytest.raises(ValueError, match=match):
-        haptic_events(system, 150.0, **kwargs)
+        haptic_events(system, **kwargs)
 
 
 def test_batched_events_refuse_systems_without_skin_or_damping():
