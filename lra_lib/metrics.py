@@ -36,7 +36,7 @@ import numpy as np
 __all__ = ["skin_dissipation", "ee", "supply_to_skin_efficiency",
            "supply_to_mechanical_efficiency", "eo_displacement", "eo_velocity", "gain",
            "peak", "exceeds_stroke_limit", "electrical_impedance", "motional_impedance",
-           "figures", "FIGURES"]
+           "supply_per_squared", "figures", "FIGURES"]
 
 #: Every figure :func:`figures` reports: name -> (description, unit).
 FIGURES = {
@@ -132,6 +132,20 @@ def gain(result):
     roles = _skin_roles(result)
     return result.amplitudes[roles.skin_displacement] / result.amplitudes[
         roles.moving_displacement]
+
+
+def supply_per_squared(result, signal: str):
+    """The supply's power (or energy) per squared amplitude of a signal. [W/unit^2]
+
+    What a vibration of a given size costs: with the model linear, the supply
+    power needed for an amplitude ``a`` of ``signal`` is this times ``a**2``.
+
+    Raises
+    ------
+    ValueError
+        For a system without a coil (no supply).
+    """
+    return _supply(result) / np.asarray(result.amplitudes[signal]) ** 2
 
 
 def peak(traj, name: str) -> float:

@@ -26,7 +26,7 @@ LAYERS = {
     "elements": {"parameters", "network", "netfile", "networks", "system", "drives", "checks",
                  "formatting"},
     "analysis": {"simulate", "moments", "ledger", "steady", "metrics", "model", "haptics",
-                 "perception", "closed_forms", "convergence", "actuators", "draft"},
+                 "perception", "closed_forms", "convergence", "actuators", "draft", "operating"},
     "studies": {"evaluators", "sweep", "grids", "io", "sensitivity", "plots", "explorer",
                 "bench"},
     "book": {"book"},

@@ -137,3 +137,24 @@ def test_unknown_names():
         s.amplitude("v1")
     with pytest.raises(KeyError, match="no flow 'heat'"):
         s["heat"]
+
+
+def test_the_operating_point_by_the_closed_form():
+    # at the mode, ee of the three-mass model by hand: the skin damper's mean
+    # power B3 |w X3|^2 / 2 over the actuator's f Re(conj(i w (X2 - X1))) / 2
+    from lra_lib import closed_forms
+    from lra_lib.operating import at_mode
+
+    p = LRAParameters(zeta=0.03, n_contact=2)
+    point = at_mode("draft", p)
+    w = 2 * np.pi * point.frequency_hz
+    x1, x2, x3 = closed_forms.three_mass_response(p, point.frequency_hz)
+    work = 0.5 * np.real(np.conj(1j * w * (x2 - x1)))
+    assert point.ee == pytest.approx(0.5 * p.b3 * abs(w * x3) ** 2 / work, rel=1e-9)
+    voltage = steady_state(networks.draft(p, "voltage").system(), point.frequency_hz)
+    assert point.supply_to_skin_efficiency == pytest.approx(
+        float(voltage["skin_damper"] / voltage["supply"]), rel=1e-12)
+    # what a skin amplitude costs does not depend on the drive that makes it (linear)
+    louder = steady_state(networks.draft(p, "voltage").system(), point.frequency_hz, 3.0)
+    assert float(metrics.supply_per_squared(louder, "x_skin")) == pytest.approx(
+        float(metrics.supply_per_squared(voltage, "x_skin")), rel=1e-12)

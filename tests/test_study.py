@@ -125,3 +125,55 @@ def test_set_build_lists_failed_findings_in_reading_order(monkeypatch, tmp_path,
     out = capsys.readouterr().out
     assert "3 finding(s)" in out
     assert out.index("q1_model:") < out.index("hands:") < out.index("conclusions:")
+
+
+def test_the_study_network_is_the_draft_unless_named(monkeypatch):
+    import numpy as np
+
+    from lra_lib import networks
+    from lra_lib.book.study import study_network
+
+    monkeypatch.delenv(SET_ENV, raising=False)
+    assert study_network() is networks.NETWORKS["draft"]
+    # the draft written as a file, with the study's LRA mapped onto its actuator
+    phone = study_network(f"network={nbref.ROOT / 'examples' / 'draft.toml'}")
+    p = LRAParameters(zeta=0.05, f_n=170.0)
+    np.testing.assert_allclose(phone(p, "voltage").system().a,
+                               networks.draft(p, "voltage").system().a, rtol=1e-12)
+    # element values on top, and the banner says so
+    heavy = study_network("case.m=0.3 zeta=0.05")
+    assert heavy(p, "force").values()["case.m"] == 0.3
+    assert study_parameters("case.m=0.3 zeta=0.05") == LRAParameters(zeta=0.05)
+    text = banner(LRAParameters(), "network=examples/wrist.toml case.m=0.3")
+    assert "the network is `examples/wrist.toml`" in text and "case.m = 0.3" in text
+
+
+@pytest.mark.parametrize("text, match", [
+    ("network=missing.toml", "LRA_SET: cannot read the network file 'missing.toml'"),
+    ("network=glove", "LRA_SET: network must be one of"),
+    ("case.m=heavy", "LRA_SET: case.m: 'heavy' is not a number"),
+    ("case.k=1", "LRA_SET: network 'draft' has no value 'case.k'"),
+    ("network=draft network=hand", "LRA_SET: network is given twice"),
+])
+def test_bad_networks(text, match):
+    from lra_lib.book.study import study_network
+
+    with pytest.raises(ValueError, match=match):
+        study_network(text)
+
+
+def test_a_key_given_twice_is_refused():
+    with pytest.raises(ValueError, match="LRA_SET: m2 is given twice"):
+        study_parameters("m2=0.2 m2=0.3")
+
+
+def test_a_chapter_rerun_on_a_network_file(monkeypatch):
+    # Q2 on the four-body file: the page runs, says which network, and its
+    # ledger still closes (the hand behind the skin moves)
+    monkeypatch.setenv(SET_ENV, f"network={nbref.ROOT / 'examples' / 'wrist.toml'}")
+    nb = nbref.read_source("q2_energy_flows")
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(nbref.SOURCES)}}).execute()
+    text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
+                     for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert "wrist.toml" in text

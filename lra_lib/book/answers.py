@@ -26,6 +26,7 @@ from ..actuators import actuator
 from ..formatting import sci
 from ..haptics import haptic_event, haptic_events
 from ..network import Spring
+from ..operating import at_mode
 from ..parameters import LRAParameters
 from ..perception import threshold_displacement
 from ..sensitivity import FACTORS
@@ -238,36 +239,26 @@ def _click_numbers(p, f_mode, condition="grasp"):
 
 
 def _real_numbers(p):
-    real = actuator("g1040003d", p)
-    force = _draft(real)
-    f0 = model.modes(force).lra_frequency_hz
-    voltage = _draft(real, "voltage")
+    point = at_mode("draft", actuator("g1040003d", p))
     return {
-        "real_ee": Number(float(metrics.ee(steady_state(force, f0))), "-",
-                          "ee of the G1040003D at its mode in the phone", "real_lra",
-                          100.0, "%", ".4f"),
-        "real_eta": Number(float(metrics.supply_to_skin_efficiency(steady_state(voltage, f0))),
-                           "-", "supply to skin of the G1040003D at its mode", "real_lra",
+        "real_ee": Number(point.ee, "-", "ee of the G1040003D at its mode in the phone",
+                          "real_lra", 100.0, "%", ".4f"),
+        "real_eta": Number(point.supply_to_skin_efficiency, "-",
+                           "supply to skin of the G1040003D at its mode", "real_lra",
                            100.0, "%", ".4f"),
     }
 
 
 def _hand_numbers(p):
-    rows = {}
-    for name in ("draft", "kelvin_voigt"):
-        system = networks.build(name, p).system()
-        rows[name] = float(metrics.ee(steady_state(system,
-                                                   model.modes(system).lra_frequency_hz)))
+    rows = {name: at_mode(name, p).ee for name in ("draft", "kelvin_voigt")}
     k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
-    system = networks.draft(p.replace(k_skin=k_high)).system()
     return {
         "parallel_over_series": Number(rows["kelvin_voigt"] / rows["draft"], "-",
                                        "ee at the mode, Kelvin-Voigt skin over the draft's",
                                        "hands", digits=".0f"),
-        "ee_stiff_skin": Number(float(metrics.ee(steady_state(
-            system, model.modes(system).lra_frequency_hz))), "-",
-            f"ee at the mode with K_skin = {k_high:g} N/m per contact", "hands", 100.0, "%",
-            ".2f"),
+        "ee_stiff_skin": Number(at_mode("draft", p.replace(k_skin=k_high)).ee, "-",
+                                f"ee at the mode with K_skin = {k_high:g} N/m per contact",
+                                "hands", 100.0, "%", ".2f"),
     }
 
 

@@ -16,7 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from .study import FINDINGS_ENV, SET_ENV, set_items, study_parameters
+from .study import FINDINGS_ENV, SET_ENV, set_items, study_network, study_parameters
 
 __all__ = ["build_book", "book_pages", "build_pdf", "main"]
 
@@ -37,6 +37,7 @@ def build_book(root: Path | None = None) -> int:
     items = set_items()
     try:
         study_parameters()
+        study_network()
     except ValueError as exc:
         print(f"make book: error: {exc}", file=sys.stderr)
         return 2
@@ -188,6 +189,7 @@ def main(argv=None) -> int:
     if argv == ["check"]:
         try:
             study_parameters()
+            study_network()
         except ValueError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2

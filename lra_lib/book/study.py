@@ -23,7 +23,8 @@ import re
 
 from ..parameters import LRAParameters
 
-__all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "banner", "show_banner",
+__all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "study_network", "banner",
+           "show_banner",
            "table_markdown", "show_table", "show_lines", "check_findings"]
 
 #: Environment variable holding the overrides, ``NAME=VALUE`` separated by
@@ -40,8 +41,30 @@ def set_items(text: str | None = None) -> list[str]:
     return [item for item in re.split(r"[\s,]+", text.strip()) if item]
 
 
+def _split(items):
+    """(parameter items, network spec or None, element values {NAME.FIELD: text})."""
+    params, network, values = [], None, {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if name == "network" and sep:
+            if network is not None:
+                raise ValueError(f"{SET_ENV}: network is given twice")
+            network = text.strip()
+        elif "." in name and sep:
+            if name in values:
+                raise ValueError(f"{SET_ENV}: {name} is given twice")
+            values[name] = text
+        else:
+            params.append(item)
+    return params, network, values
+
+
 def study_parameters(text: str | None = None) -> LRAParameters:
     """The study's parameters: the draft's, with the ``LRA_SET`` overrides.
+
+    ``network=...`` and element values ``NAME.FIELD=...`` in ``LRA_SET`` are
+    the study's network's (:func:`study_network`), not parameters.
 
     Raises
     ------
@@ -49,29 +72,96 @@ def study_parameters(text: str | None = None) -> LRAParameters:
         If an override is malformed, unknown or invalid (the message says
         which, and that it came from ``LRA_SET``).
     """
+    items, _, _ = _split(set_items(text))
+    names = [item.partition("=")[0].strip() for item in items]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ValueError(f"{SET_ENV}: {repeated[0]} is given twice")
     try:
-        return LRAParameters.from_overrides(set_items(text))
+        return LRAParameters.from_overrides(items)
     except ValueError as exc:
         raise ValueError(f"{SET_ENV}: {exc}") from None
 
 
-def banner(params: LRAParameters) -> str:
+def study_network(text: str | None = None):
+    """The study's phone: the shipped ``draft``, or the network ``LRA_SET`` names.
+
+    ``make book SET="network=FILE.toml"`` puts the study's LRA (its actuator
+    parameters: f_n, zeta, M1, the coil) in the file's phone and hand, so that
+    the chapters' sweeps of the LRA act on it; ``NAME.FIELD=VALUE`` items set
+    element values on top (``case.m=0.3``). The chapters read the draft's
+    names: a file for the book names its bodies ``lra``, ``case`` and
+    ``skin`` and its flows ``skin_damper`` and ``skin_input``, as
+    ``examples/draft.toml`` does.
+
+    Returns
+    -------
+    lra_lib.networks.Builder
+        Called as ``phone(params, drive)``.
+
+    Raises
+    ------
+    ValueError
+        For a network that cannot be read, or a value it does not have.
+    """
+    from ..networks import NETWORKS, Builder, resolve, with_actuator
+
+    _, spec, texts = _split(set_items(text))
+    values = {}
+    for name, value in texts.items():
+        try:
+            values[name] = float(value)
+        except ValueError:
+            raise ValueError(f"{SET_ENV}: {name}: {value.strip()!r} is not a number") from None
+    try:
+        builder = resolve(spec or "draft")
+    except ValueError as exc:
+        raise ValueError(f"{SET_ENV}: {exc}") from None
+    if builder.source == "shipped" and not values:
+        return builder
+    fixed = not builder.parameters
+
+    def phone(params=None, drive=None):
+        net = builder(params, drive)
+        if fixed:
+            net = with_actuator(net, LRAParameters() if params is None else params)
+        return net.with_values(values) if values else net
+
+    out = Builder(builder.name, phone, builder.parameters or tuple(
+        f for f in NETWORKS["draft"].parameters
+        if LRAParameters.describe(f)["group"] == "actuator"), builder.default_drive,
+        builder.source)
+    try:
+        out(None, "force")
+    except ValueError as exc:
+        raise ValueError(f"{SET_ENV}: {exc}") from None
+    return out
+
+
+def banner(params: LRAParameters, text: str | None = None) -> str:
     """Markdown for the top of a page: which parameters differ from the draft's.
 
-    Empty when none do.
+    Also the study's network and element values, when ``LRA_SET`` names them.
+    Empty when nothing differs.
     """
     diff = params.differences()
-    if not diff:
+    _, spec, values = _split(set_items(text))
+    if not diff and spec is None and not values:
         return ""
+
     def value(name, v):
         unit = LRAParameters.describe(name)["unit"]
         unit = {"-": "", "ohm": "Ω"}.get(unit, unit)
         return f"{v:g} {unit}" if unit else f"{v:g}"
 
-    items = "; ".join(f"{name} = {value(name, mine)} (draft: {value(name, draft)})"
-                      for name, (mine, draft) in diff.items())
+    parts = []
+    if spec is not None:
+        parts.append(f"the network is `{spec}`, with the study's LRA")
+    parts += [f"{name} = {value(name, mine)} (draft: {value(name, draft)})"
+              for name, (mine, draft) in diff.items()]
+    parts += [f"{name} = {float(v):g}" for name, v in values.items()]
     return (":::{important}\nThis page is computed with parameters that differ from the "
-            f"draft's Table 1: {items}.\n:::")
+            f"draft's Table 1: {'; '.join(parts)}.\n:::")
 
 
 def show_banner(params: LRAParameters | None = None) -> None:
