@@ -23,7 +23,7 @@ import scipy.signal
 from .checks import check_sampling, show
 from .ledger import energy_ledger
 from .metrics import exceeds_stroke_limit, peak
-from .simulate import Trajectory
+from .simulate import Trajectory, block_starts
 from .system import LinearSystem
 
 __all__ = ["EVENT_KINDS", "HapticEvent", "HapticEvents", "event_metrics", "haptic_event",
@@ -402,10 +402,10 @@ def _outputs(step, c, z0, n_steps, weight=None, block=32):
         if j < block:
             g.append(c @ power)
     g = np.stack(g, axis=-3)                           # (..., block, k, n_z)
-    starts = np.empty(z0.shape[:-1] + (n_blocks + 1, z0.shape[-1]))
-    starts[..., 0, :] = z0
-    for j in range(n_blocks):
-        starts[..., j + 1, :] = np.einsum("...ij,...j->...i", power, starts[..., j, :])
+    # the block starts by the simulation's one recursion, with no input
+    nz = z0.shape[-1]
+    starts = block_starts(power, np.zeros(power.shape[:-2] + (nz, 1)),
+                          np.zeros(power.shape[:-2] + (n_blocks, 1)), z0)
     k = g.shape[-2]
     flat = g.reshape(g.shape[:-3] + (block * k, g.shape[-1]))
     out = flat @ np.swapaxes(starts[..., :n_blocks, :], -1, -2)        # (..., block k, blocks)

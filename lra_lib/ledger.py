@@ -68,7 +68,7 @@ __all__ = ["METHODS", "EnergyLedger", "window_start", "energy_ledger", "ledger_f
            "form_energies", "interval_weights", "instantaneous_powers", "interval_energies",
            "stored_energies", "LeakDecomposition", "leak_decomposition"]
 
-#: Ledger methods.
+#: Ledger methods: the exact integrals, or the draft's trapezoid sums.
 METHODS = ("exact", "trapezoid")
 
 
@@ -241,6 +241,31 @@ def window_start(n_samples: int, window: float) -> int:
     return start
 
 
+def _exact_energies(system, forms, moments):
+    """Van Loan integrals of the first-order-hold trajectory."""
+    weights = interval_weights(system, moments.dt, forms)
+    return np.einsum("...fij,...ij->...f", weights, moments.gram)
+
+
+def _trapezoid_energies(system, forms, moments):
+    """Listing 2's accumulation: weight 1 on every sample of the window but the
+    last two; 1/2 on the second-to-last; the last not used."""
+    wpen = moments.w_penultimate
+    return moments.dt * (np.einsum("...fij,...ij->...f", forms, moments.gram)
+                         - 0.5 * np.einsum("...i,...fij,...j->...f", wpen, forms, wpen))
+
+
+#: The ledger's integrators, by method name: resolved once, where a method is named.
+INTEGRATORS = {"exact": _exact_energies, "trapezoid": _trapezoid_energies}
+
+
+def _integrator(method):
+    try:
+        return INTEGRATORS[method]
+    except (KeyError, TypeError):
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}") from None
+
+
 def form_energies(system: LinearSystem, forms, moments: WindowMoments,
                   method: str = "exact") -> np.ndarray:
     """Energy of quadratic power forms ``w^T Q w`` over a (batched) window. [J]
@@ -261,16 +286,7 @@ def form_energies(system: LinearSystem, forms, moments: WindowMoments,
     -------
     ndarray, shape (..., k)
     """
-    if method == "exact":
-        weights = interval_weights(system, moments.dt, forms)
-        return np.einsum("...fij,...ij->...f", weights, moments.gram)
-    if method == "trapezoid":
-        # Listing 2's accumulation: weight 1 on every sample of the window
-        # but the last two; 1/2 on the second-to-last; the last not used.
-        wpen = moments.w_penultimate
-        return moments.dt * (np.einsum("...fij,...ij->...f", forms, moments.gram)
-                             - 0.5 * np.einsum("...i,...fij,...j->...f", wpen, forms, wpen))
-    raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    return _integrator(method)(system, forms, moments)
 
 
 def ledger_from_moments(system: LinearSystem, moments: WindowMoments,
@@ -302,9 +318,8 @@ def ledger_from_moments(system: LinearSystem, moments: WindowMoments,
         :data:`~lra_lib.checks.CLOSURE_TOLERANCE` it is an
         :class:`~lra_lib.checks.AccuracyWarning`.
     """
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    energy = form_energies(system, system.flow_matrices(), moments, method)
+    integrate = _integrator(method)
+    energy = integrate(system, system.flow_matrices(), moments)
     ends = moments.ends()
     stored = np.einsum("...ki,...sij,...kj->...sk", ends, system.store_matrices(), ends)
     signals = system.signal_vectors()
@@ -316,7 +331,7 @@ def ledger_from_moments(system: LinearSystem, moments: WindowMoments,
         amplitudes={k: amplitude[..., i] for i, k in enumerate(system.signals)},
         peaks={k: moments.peaks[..., i] for i, k in enumerate(peak_signals)},
         duration=moments.duration, method=method, system=system)
-    if check and method == "exact":
+    if check and integrate is _exact_energies:
         check_closure(led.closure, f"the exact energy ledger of {system.name}")
     return led
 
@@ -353,8 +368,7 @@ def energy_ledger(traj: Trajectory, window: float = 0.25,
     >>> bool(led.relative_residual < 1e-9)
     True
     """
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    integrate = _integrator(method)
     start = window_start(len(traj.t), window)
     system = traj.system
     moments = moments_from_states(traj.x[start:], traj.u[start:], traj.dt,
@@ -369,7 +383,7 @@ def energy_ledger(traj: Trajectory, window: float = 0.25,
                        amplitudes=_scalars(led.amplitudes), peaks=_scalars(led.peaks),
                        duration=led.duration, method=method, system=system,
                        throughput=throughput)
-    if method == "exact":
+    if integrate is _exact_energies:
         check_closure(out.closure, f"the exact energy ledger of {system.name}")
     return out
 

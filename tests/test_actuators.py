@@ -158,7 +158,7 @@ def test_actuator_option_on_other_commands(capsys):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["jig", "--network", "hand"], "unrecognized arguments: --network"),
+    (["jig", "--network", "hand"], "lra jig uses the jig network; leave out --network"),
     (["jig", "--voltage", "0"], "must be > 0"),
     (["jig", "--actuator", "erm"], "invalid choice"),
 ])

@@ -213,3 +213,20 @@ def test_stroke_is_flagged(capsys):
     assert out["stroke_amplitude_m"] > 1e-3 and out["exceeds_stroke_limit"] is True
     out = run_json(capsys, "steady", "--zeta", "1", "--set", "stroke_limit=1e-3")
     assert out["exceeds_stroke_limit"] is False
+
+
+def test_options_that_no_longer_apply_are_accepted_with_a_note(capsys):
+    # lra jig --network draft was accepted (and did nothing): still, with a note
+    assert main(["jig", "--network", "draft", "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert "--network is deprecated for lra jig" in err
+    assert any("deprecated" in w for w in json.loads(out)["warnings"])
+    # and its help no longer offers it
+    code = main(["jig", "--help"])
+    assert code == 0 and "--network" not in capsys.readouterr().out
+
+
+def test_the_command_starts_fast_and_says_so(capsys):
+    out = run_json(capsys, "bench", "--startup")
+    assert {"baseline_s", "help_s", "steady_help_s", "help_ratio"} <= set(out)
+    assert out["help_s"] > 0 and out["runs"] == 7

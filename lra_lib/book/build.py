@@ -25,6 +25,14 @@ def _output_folder(items) -> str:
     return "set-" + re.sub(r"[^A-Za-z0-9.=_-]", "_", "_".join(items))
 
 
+def _absolute_network(item: str, base: Path) -> str:
+    """``network=FILE`` with the file's absolute path; any other item as it is."""
+    name, sep, value = item.partition("=")
+    if name.strip() == "network" and sep and value.strip().endswith(".toml"):
+        return f"network={(base / value.strip()).resolve()}"
+    return item
+
+
 def build_book(root: Path | None = None) -> int:
     """Build the report with the parameters of ``LRA_SET``; returns an exit status.
 
@@ -58,6 +66,8 @@ def build_book(root: Path | None = None) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     findings.unlink(missing_ok=True)
     env[FINDINGS_ENV] = str(findings)
+    # the chapters run in notebooks/: a network file is named from where make ran
+    env[SET_ENV] = " ".join(_absolute_network(item, Path.cwd()) for item in items)
     status = subprocess.call(command + ["--path-output", str(work)], env=env)
     if (work / "_build" / "html").is_dir():
         shutil.rmtree(out, ignore_errors=True)
@@ -66,6 +76,10 @@ def build_book(root: Path | None = None) -> int:
         shutil.rmtree(work, ignore_errors=True)
     failed = [json.loads(line) for line in findings.read_text().splitlines()] \
         if findings.exists() else []
+    if status != 0:
+        print(f"make book: the build with SET={' '.join(items)} failed (status {status}); "
+              f"the cause is above", file=sys.stderr)
+        return status
     print(f"report with SET={' '.join(items)}: {out / 'html' / 'index.html'}")
     if failed:
         print(f"{len(failed)} finding(s) of the book do not hold for these parameters "

@@ -109,12 +109,13 @@ def main(argv=None) -> int:
     import numpy as np
 
     from ..checks import AccuracyWarning
-    from .common import setup_of
+    from .common import deprecated_options, setup_of
     from .output import first_not_finite, jsonable, print_human
 
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", AccuracyWarning)
+            deprecated = deprecated_options(args, getattr(command, "NETWORK", None))
             setup = setup_of(args, getattr(command, "NETWORK", None)) \
                 if hasattr(args, "set") else None
             result = command.run(args, setup)
@@ -130,8 +131,8 @@ def main(argv=None) -> int:
         return _error(f"{bad} is not finite in double precision: a parameter or amplitude "
                       f"is too extreme")
     result = jsonable(result)
-    notes = list(dict.fromkeys(str(w.message) for w in caught
-                               if issubclass(w.category, AccuracyWarning)))
+    notes = deprecated + list(dict.fromkeys(str(w.message) for w in caught
+                                            if issubclass(w.category, AccuracyWarning)))
     for note in notes:
         print(f"lra: warning: {note}", file=sys.stderr)
     try:

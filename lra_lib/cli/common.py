@@ -119,18 +119,28 @@ def network_choice(text):
 
 
 def add_common(parser, network=True, actuator=True, zeta=True):
-    """``--network``, ``--actuator``, ``--set``, ``--zeta`` and ``--json``, as they apply."""
+    """``--network``, ``--actuator``, ``--set``, ``--zeta`` and ``--json``, as they apply.
+
+    An option that does not apply to a command is not offered; where earlier
+    versions offered it, it is still accepted, hidden, with a deprecation note
+    (:data:`DEPRECATED`).
+    """
     if network:
         parser.add_argument("--network", type=network_choice, default="draft",
                             metavar="NAME|FILE.toml",
                             help="the model: a shipped network (" + ", ".join(network_names())
                                  + "; default: draft) or a network file (.toml, see the "
                                    "README)")
+    else:
+        parser.add_argument("--network", dest="deprecated_network", help=argparse.SUPPRESS)
     if actuator:
         parser.add_argument("--actuator", choices=ACTUATOR_NAMES,
                             help="the LRA: draft (the draft's) or g1040003d (a real 10 mm coin "
                                  "LRA, identified from its datasheet); --set applies on top "
                                  "(default: draft; a network file keeps its own values)")
+    else:
+        parser.add_argument("--actuator", dest="deprecated_actuator", choices=ACTUATOR_NAMES,
+                            help=argparse.SUPPRESS)
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in SI units: a shipped network's (e.g. "
                              "m2=0.18; names: " + ", ".join(LRAParameters.field_names())
@@ -254,6 +264,24 @@ def _split_set(items):
     return plain, dotted
 
 
+def deprecated_options(args, network=None):
+    """Notes for options that no longer apply, still accepted as before; refused as before."""
+    notes = []
+    given = getattr(args, "deprecated_network", None)
+    if given is not None:
+        fixed = network or "draft"
+        if given != "draft":
+            what = f"uses the {network} network" if network else "chooses its network by --case"
+            raise UsageError(f"lra {args.command} {what}; leave out --network")
+        notes.append(f"--network is deprecated for lra {args.command} and does nothing here "
+                     f"(it runs the {fixed} network): leave it out")
+    if getattr(args, "deprecated_actuator", None) is not None:
+        notes.append(f"--actuator is deprecated for lra {args.command}: "
+                     + ("use --case g1040003d" if args.command == "sensitivity"
+                        else "it applies as --set would, and will be removed"))
+    return notes
+
+
 def setup_of(args, network=None) -> Setup:
     """The model the command line names (``network`` fixes it, e.g. the jig's).
 
@@ -268,7 +296,7 @@ def setup_of(args, network=None) -> Setup:
 
     builder = resolve(network or getattr(args, "network", "draft"))
     plain, dotted = _split_set(getattr(args, "set", []))
-    name = getattr(args, "actuator", None)
+    name = getattr(args, "actuator", None) or getattr(args, "deprecated_actuator", None)
     base = actuator(name or "draft")
     zeta = getattr(args, "zeta", None)
     if not builder.parameters:
