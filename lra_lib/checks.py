@@ -169,7 +169,8 @@ def check_contractive(phi, system, dt) -> None:
             f"too extreme for dt = {dt:g} s")
 
 
-def check_closure(closure, what: str = "the energy ledger") -> None:
+def check_closure(closure, what: str = "the energy ledger",
+                  where: str = "at this time step") -> None:
     """Warn, or refuse, where a ledger does not close to its tolerance.
 
     ``closure`` is the residual's magnitude over the energy the ledger moves
@@ -189,7 +190,7 @@ def check_closure(closure, what: str = "the energy ledger") -> None:
     if worst > CLOSURE_LIMIT:
         raise ValueError(f"{what} does not close: its residual is {worst:.3g} of the energy it "
                          f"moves (tolerance {CLOSURE_TOLERANCE:g}); the model is too stiff or "
-                         f"too extreme for double precision at this time step")
+                         f"too extreme for double precision {where}")
     if worst > CLOSURE_TOLERANCE:
         _warn(f"{what} closes only to {worst:.3g} of the energy it moves (tolerance "
               f"{CLOSURE_TOLERANCE:g}): results are approximate to about that fraction")

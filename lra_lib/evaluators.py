@@ -50,11 +50,14 @@ class Variable:
     order : int
         How it scales with the drive's amplitude: 2 (a power or an energy),
         1 (an amplitude or a peak), 0 (a ratio).
+    ratio : bool
+        A ratio of flows: undefined (NaN) where nothing is dissipated.
     """
 
     long_name: str
     units: str
     order: int
+    ratio: bool = False
 
 
 def _reported_signals(system):
@@ -69,15 +72,16 @@ def _common(system, energy_suffix, energy_unit, energy_text):
            for k in system.flows}
     out.update({f"{k}_amplitude": Variable(f"amplitude of {k}", system.signal_units[k], 1)
                 for k in _reported_signals(system)})
-    probe_has_skin = system.roles.has_skin
-    has_coil = "supply" in system.flows
-    for name, (text, unit) in metrics.FIGURES.items():
-        skin_figure = name in ("ee", "eo_displacement", "eo_velocity", "gain",
-                               "supply_to_skin_efficiency")
-        coil_figure = name.startswith("supply_")
-        if (skin_figure and not probe_has_skin) or (coil_figure and not has_coil):
-            continue
-        out[name] = Variable(text, unit, 0)
+    names = []
+    if system.roles.has_skin:
+        names += ["ee", "eo_displacement", "eo_velocity", "gain"]
+    if "supply" in system.flows:
+        names += ["supply_to_mechanical_efficiency"]
+        if system.roles.has_skin:
+            names += ["supply_to_skin_efficiency"]
+    for name in names:                 # in the order metrics.figures gives them
+        text, unit = metrics.FIGURES[name]
+        out[name] = Variable(text, unit, 0, ratio=True)
     return out
 
 
@@ -99,7 +103,7 @@ class SteadyEvaluator:
         out = _common(system, "_power", "W", "mean power of")
         out["peak_stroke"] = Variable("peak stroke |x_moving - x_housing|", "m", 1)
         out["residual"] = Variable("residual of the energy balance", "W", 2)
-        out["relative_residual"] = Variable("|residual| / sources", "-", 0)
+        out["relative_residual"] = Variable("|residual| / sources", "-", 0, ratio=True)
         out["exceeds_stroke_limit"] = STROKE_FLAG
         return out
 
@@ -112,10 +116,14 @@ class SteadyEvaluator:
         s = steady_state(system, frequency, 1.0)
         out = {f"{k}_power": v for k, v in s.flows.items()}
         out.update({f"{k}_amplitude": s.amplitude(k) for k in _reported_signals(system)})
-        out.update(metrics.figures(s))
+        out.update(metrics.figures(s, undefined="nan"))
         out["peak_stroke"] = s.amplitudes["stroke"]
         out["residual"] = s.residual
-        out["relative_residual"] = np.abs(s.residual) / np.abs(s.source_total)
+        lossless = np.logical_and.reduce([np.asarray(s.flows[k]) == 0
+                                          for k in system.losses])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out["relative_residual"] = np.where(lossless, np.nan,
+                                                np.abs(s.residual) / np.abs(s.source_total))
         return out
 
     def bytes_per_point(self, system, n_variables: int) -> float:
@@ -182,9 +190,9 @@ class LedgerEvaluator:
         out["peak_stroke"] = Variable("peak stroke |x_moving - x_housing|", "m", 1)
         out["stored_change"] = Variable("change of stored energy over the window", "J", 2)
         out["residual"] = Variable("residual of the energy balance", "J", 2)
-        out["relative_residual"] = Variable("|residual| / sources", "-", 0)
+        out["relative_residual"] = Variable("|residual| / sources", "-", 0, ratio=True)
         out["leak_percent"] = Variable("the draft's leak 100 (sources - losses) / sources",
-                                       "%", 0)
+                                       "%", 0, ratio=True)
         out["exceeds_stroke_limit"] = STROKE_FLAG
         return out
 
@@ -210,7 +218,7 @@ class LedgerEvaluator:
         led = ledger_from_moments(system, mom, self.method, peak_signals=("stroke",))
         out = {f"{k}_energy": v for k, v in led.flows.items()}
         out.update({f"{k}_amplitude": led.amplitudes[k] for k in _reported_signals(system)})
-        out.update(metrics.figures(led))
+        out.update(metrics.figures(led, undefined="nan"))
         out["peak_stroke"] = led.peaks["stroke"]
         out["stored_change"] = led.stored_change
         out["residual"] = led.residual

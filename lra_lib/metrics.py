@@ -63,16 +63,17 @@ def skin_dissipation(result):
     return sum(result.flows[k] for k in skin)
 
 
-def _share(part, whole, result, what):
+def _share(part, whole, result, what, undefined="raise"):
     """``part / whole``, refused for a system that dissipates nothing.
 
     A lossless system (every damper and the coil's resistance zero) does no
     net work in a steady state, and over a window its net work is round-off:
-    the share is undefined, not a number.
+    the share is undefined, not a number: NaN at such points of a batch, and
+    an error when every point is lossless (``undefined="nan"``: NaN there too).
     """
     losses = [np.asarray(result.flows[k]) for k in result.system.losses]
     lossless = np.logical_and.reduce([v == 0 for v in losses]) if losses else True
-    if np.all(lossless):
+    if np.all(lossless) and undefined == "raise":
         raise ValueError(f"{what} is undefined for {result.system.name}: it dissipates "
                          f"nothing (every damping is zero, or a parameter is so extreme that "
                          f"the motion underflows), so no net energy flows")
@@ -80,15 +81,18 @@ def _share(part, whole, result, what):
         return np.where(lossless, np.nan, np.asarray(part) / np.asarray(whole))[()]
 
 
-def ee(result):
+def ee(result, undefined: str = "raise"):
     """Energy efficiency: the share of the actuator's work the skin dissipates. [-]
+
+    ``undefined="nan"`` gives NaN, not an error, for a system that dissipates
+    nothing.
 
     Raises
     ------
     ValueError
         For a system without skin, or one that dissipates nothing.
     """
-    return _share(skin_dissipation(result), result.flows["source"], result, "ee")
+    return _share(skin_dissipation(result), result.flows["source"], result, "ee", undefined)
 
 
 def _supply(result):
@@ -98,16 +102,16 @@ def _supply(result):
     return result.flows["supply"]
 
 
-def supply_to_skin_efficiency(result):
+def supply_to_skin_efficiency(result, undefined: str = "raise"):
     """The share of the supply's energy that the skin dissipates. [-]"""
     return _share(skin_dissipation(result), _supply(result), result,
-                  "the supply-to-skin efficiency")
+                  "the supply-to-skin efficiency", undefined)
 
 
-def supply_to_mechanical_efficiency(result):
+def supply_to_mechanical_efficiency(result, undefined: str = "raise"):
     """The share of the supply's energy that becomes the actuator's work. [-]"""
     return _share(result.flows["source"], _supply(result), result,
-                  "the supply-to-mechanical efficiency")
+                  "the supply-to-mechanical efficiency", undefined)
 
 
 def _skin_roles(result):
@@ -185,18 +189,23 @@ def motional_impedance(steady):
     return steady.phasor("back_emf") / steady.phasor("current")
 
 
-def figures(result) -> dict:
-    """Every figure of :data:`FIGURES` that the result's system defines."""
+def figures(result, undefined: str = "raise") -> dict:
+    """Every figure of :data:`FIGURES` that the result's system defines.
+
+    ``undefined="nan"``: the shares are NaN, not an error, where nothing is
+    dissipated (what a sweep wants: such points are named in a warning).
+    """
     out = {}
     has_skin = result.system.roles.has_skin
     has_coil = "supply" in result.flows
     if has_skin:
-        out["ee"] = ee(result)
+        out["ee"] = ee(result, undefined)
         out["eo_displacement"] = eo_displacement(result)
         out["eo_velocity"] = eo_velocity(result)
         out["gain"] = gain(result)
     if has_coil:
-        out["supply_to_mechanical_efficiency"] = supply_to_mechanical_efficiency(result)
+        out["supply_to_mechanical_efficiency"] = supply_to_mechanical_efficiency(result,
+                                                                                 undefined)
         if has_skin:
-            out["supply_to_skin_efficiency"] = supply_to_skin_efficiency(result)
+            out["supply_to_skin_efficiency"] = supply_to_skin_efficiency(result, undefined)
     return out

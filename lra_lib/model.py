@@ -105,8 +105,9 @@ def modes(system: LinearSystem) -> Modes:
     if not np.all(np.isfinite(a)):
         raise ValueError(f"the state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
+    _check_resolved(system, a)
     lam, vec = np.linalg.eig(a)
-    lam = _snapped(lam)
+    lam = _snapped(lam, a, _lossless(system))
     order = np.lexsort((lam.imag, np.abs(lam)))
     lam, vec = lam[order], vec[:, order]
     share, lra_index = _recognised(lam, vec, system)
@@ -121,14 +122,74 @@ def modes(system: LinearSystem) -> Modes:
                  lra_index=int(lra_index))
 
 
-def _snapped(lam):
-    """Eigenvalues with round-off removed: a rigid-body one exactly 0, a real one real.
+#: An eigenvalue within this many ``eps ||A||`` of zero is a rigid-body 0. [-]
+RIGID_EPS = 1e3
+#: The actuator's mode must be resolved to this fraction of its own rate
+#: sqrt(K1 / M1): double precision moves an eigenvalue by about eps ||A||. [-]
+MODE_RTOL = 1e-6
 
-    Relative to the largest eigenvalue of each system (the last axis).
+
+def _norm(a):
+    """The 1-norm of each state matrix of a stack (the largest rate of the model)."""
+    return np.abs(a).sum(axis=-2).max(axis=-1)
+
+
+def _snapped(lam, a, lossless=False):
+    """Eigenvalues with round-off removed.
+
+    Every network is passive, so a growing part is round-off: a positive real
+    part is set to 0, and in a lossless network every real part. An
+    eigenvalue within :data:`RIGID_EPS` ``eps ||A||`` of zero (what double
+    precision resolves) is a rigid-body 0, and a negligible imaginary part 0.
     """
-    scale = np.max(np.abs(lam), axis=-1, keepdims=True)
-    lam = np.where(np.abs(lam) < 1e-10 * scale, 0.0, lam)
-    return np.where(np.abs(lam.imag) < 1e-12 * scale, lam.real + 0j, lam)
+    floor = (RIGID_EPS * np.finfo(float).eps * _norm(a))[..., None]
+    lam = np.where((lam.real > 0) | lossless, 1j * lam.imag, lam)
+    lam = np.where(np.abs(lam) < floor, 0.0, lam)
+    return np.where(np.abs(lam.imag) < 1e-9 * floor, lam.real + 0j, lam)
+
+
+def _lossless(system):
+    """Whether every loss of the system is zero (each system of a batch)."""
+    shape = system.batch_shape
+    out = np.ones(shape, dtype=bool)
+    for name in system.losses:
+        for _, _, value in system.flows[name].entries:
+            out &= np.broadcast_to(np.asarray(value) == 0, shape)
+    return out[..., None] if shape else bool(out)
+
+
+def _actuator_rate(system):
+    """sqrt(K1 / M1) of the actuator's own mass and spring, from its stores. [1/s]"""
+    mass = stiffness = 0.0
+    for name in system.roles.resonator:
+        value = system.stores[name].entries[0][2]          # 1/2 m or 1/2 k
+        if name.startswith("kinetic_"):
+            mass = mass + 2 * np.asarray(value)
+        else:
+            stiffness = stiffness + 2 * np.asarray(value)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.sqrt(stiffness / mass)
+
+
+def _check_resolved(system, a):
+    """Refuse an actuator's mode that double precision cannot resolve.
+
+    An eigenvalue of A is computed to about ``eps ||A||`` (the model's fastest
+    rate: a very stiff or very light element); the actuator's mode, near its
+    own rate sqrt(K1 / M1), is reported only where that is below
+    :data:`MODE_RTOL` of it.
+    """
+    norm = _norm(a)
+    error = np.finfo(float).eps * norm
+    rate = np.broadcast_to(_actuator_rate(system), np.shape(norm))
+    bad = (rate > 0) & ~(error <= MODE_RTOL * rate)
+    if np.any(bad):
+        worst = np.unravel_index(np.argmax(np.where(bad, error / rate, -1.0)), np.shape(bad))
+        raise ValueError(f"the actuator's mode of {system.name} cannot be resolved in double "
+                         f"precision: the model's fastest rate {float(norm[worst]):.3g} 1/s (a "
+                         f"very stiff or very light element) blurs its eigenvalues by about "
+                         f"{float(error[worst]) / (2 * np.pi):.3g} Hz, against the actuator's "
+                         f"{float(rate[worst]) / (2 * np.pi):.4g} Hz")
 
 
 def _recognised(lam, vec, system):
@@ -178,8 +239,9 @@ def lra_modes(system: LinearSystem):
     if not np.all(np.isfinite(a)):
         raise ValueError(f"a state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
+    _check_resolved(system, a)
     lam, vec = np.linalg.eig(a)
-    lam = _snapped(lam)
+    lam = _snapped(lam, a, _lossless(system))
     _, k = _recognised(lam, vec, system)
     chosen = np.take_along_axis(lam, k[..., None], axis=-1)[..., 0]
     f = np.abs(chosen) / (2 * np.pi)

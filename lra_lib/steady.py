@@ -30,6 +30,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .checks import check_closure
 from .system import FlowBalance, LinearSystem
 
 __all__ = ["SteadyState", "steady_state", "solve_phasors"]
@@ -157,15 +158,39 @@ def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarr
         for i in range(r):
             vec[..., i] = rhs[i]
         if y is None:
+            _check_singular(dense.reshape((-1,) + dense.shape[-2:]), system)
             y = list(np.moveaxis(np.linalg.solve(dense, vec[..., None])[..., 0], -1, 0))
         else:
             mask = np.broadcast_to(bad, batch)
+            _check_singular(dense[mask], system)
             redo = np.linalg.solve(dense[mask], vec[mask][..., None])[..., 0]
             y = [np.array(np.broadcast_to(v, batch), dtype=complex) for v in y]
             for k in range(r):
                 y[k][mask] = redo[:, k]
     return [np.broadcast_to(y[where[positions[s]]] / jw if s in positions else y[where[s]],
                             batch) for s in range(n)]
+
+
+#: A phasor solve whose matrix is worse conditioned than this has no steady state
+#: in double precision (an undamped mode driven at its own frequency). [-]
+CONDITION_LIMIT = 1e13
+
+
+def _check_singular(mats, system):
+    """Refuse the points of an undamped system whose impedance matrix is singular.
+
+    Only a lossless system has a singular impedance at a real frequency (its
+    mode's); any other ill-conditioned solve is judged by its balance.
+    """
+    lossless = all(np.all(np.asarray(value) == 0) for name in system.losses
+                   for _, _, value in system.flows[name].entries)
+    if not len(mats) or not lossless:
+        return
+    cond = np.linalg.cond(mats)
+    if np.any(~(cond < CONDITION_LIMIT)):
+        raise ValueError(f"the steady state of {system.name} is singular at a drive "
+                         f"frequency: an undamped mode driven exactly at its own frequency "
+                         f"has no steady state; add damping or move the frequency")
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,7 +278,8 @@ class _Amplitudes(Mapping):
         return len(self._state.system.signals)
 
 
-def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0) -> SteadyState:
+def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0,
+                 check: bool = True) -> SteadyState:
     """Steady state of a system under ``amplitude * cos(2 pi f t)``.
 
     Parameters
@@ -266,6 +292,12 @@ def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0) -> SteadySta
     amplitude : float or array_like
         The input's amplitude, > 0, in its unit (N, A or V); 1 by default,
         as the draft's 1 N.
+    check : bool
+        Check the balance as the time domain does: the sources' mean power
+        against the losses' (a warning beyond
+        :data:`~lra_lib.checks.CLOSURE_TOLERANCE` of the power that flows, an
+        error beyond :data:`~lra_lib.checks.CLOSURE_LIMIT`), and that the net
+        power is not round-off (:data:`RESOLUTION_LIMIT`).
 
     Returns
     -------
@@ -274,7 +306,9 @@ def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0) -> SteadySta
     Raises
     ------
     ValueError
-        For a frequency or amplitude that is not finite and positive.
+        For a frequency or amplitude that is not finite and positive, a
+        result that is not finite, or a balance that does not close or is
+        round-off (the message says which).
 
     Examples
     --------
@@ -299,5 +333,46 @@ def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0) -> SteadySta
     real, imag = [c.real for c in w], [c.imag for c in w]
     cache = {}
     flows = {k: t.mean_product(real, imag, cache) for k, t in system.flows.items()}
+    if check:
+        _check_balance(system, flows, real, imag)
     return SteadyState(frequency_hz=np.broadcast_to(f, shape), input=amp + 0j, components=w,
                        flows=flows, system=system)
+
+
+#: The sources' net power may not be a smaller fraction than this of the power
+#: they exchange: below it, the net power is round-off. [-]
+RESOLUTION_LIMIT = 1e-11
+
+
+def _check_balance(system, flows, real, imag):
+    """The steady state's balance, as the time domain's: warn or refuse.
+
+    In a steady state the sources' mean power equals the losses'. Their
+    difference against the power that flows (:func:`~lra_lib.checks.check_closure`)
+    reveals a phasor solve that double precision could not make (a stiff
+    element, a frequency far from the model's). Where the net power is a
+    tiny fraction of what the sources exchange with the stores, it is
+    round-off and no ratio of it means anything. An exactly lossless point
+    (every loss zero) is left to the figures, which call it undefined.
+    """
+    sources = [np.asarray(flows[k]) for k in system.sources]
+    losses = [np.asarray(flows[k]) for k in system.losses]
+    if not all(np.all(np.isfinite(v)) for v in sources + losses):
+        raise ValueError(f"the mean powers of {system.name} are not finite in double "
+                         f"precision: the drive's amplitude or a parameter is too large")
+    lossless = np.logical_and.reduce([v == 0 for v in losses]) if losses else True
+    if np.all(lossless):
+        return
+    net = sum(sources) - sum(losses)
+    moved = sum(np.abs(v) for v in sources) + sum(np.abs(v) for v in losses)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        closure = np.where(lossless, 0.0, np.abs(net) / np.where(moved > 0, moved, 1.0))
+        exchanged = sum(system.flows[k].mean_abs_product(real, imag) for k in system.sources)
+        resolution = np.where(lossless, 1.0, np.abs(sum(sources)) / exchanged)
+    if np.any(~(resolution >= RESOLUTION_LIMIT)):
+        worst = float(np.nanmin(np.where(np.isfinite(resolution), resolution, 0.0)))
+        raise ValueError(f"the steady state of {system.name} cannot be resolved in double "
+                         f"precision: the sources' net power is {worst:.2g} of the power they "
+                         f"exchange with the stores (a drive frequency far from the model's "
+                         f"modes, or a damping or a resistance extreme for its neighbours)")
+    check_closure(closure, f"the steady state of {system.name}", "at this frequency")

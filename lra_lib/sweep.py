@@ -56,7 +56,6 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from . import metrics
 from .checks import DEFAULT_MEMORY_LIMIT, AccuracyWarning, ResultTooLargeError, check_memory
 from .evaluators import METHODS as SWEEP_METHODS
 from .networks import NETWORKS, resolve
@@ -192,10 +191,11 @@ class _Blocks:
         out = np.empty((len(self.names),) + shape)
         for sl, piece in self.evaluator.pieces(part, shape):
             values = self.evaluate(piece)
+            variables = self.evaluator.variables(self.setup.base_system)
             for k, name in enumerate(self.names):
                 target = out[k][sl]
                 target[...] = values[name]
-                if name not in metrics.FIGURES and not np.all(np.isfinite(target)):
+                if not variables[name].ratio and not np.all(np.isfinite(target)):
                     raise ValueError(f"the sweep's {name} is not finite in double precision "
                                      f"at some points: a swept value is too extreme")
         return out
@@ -467,6 +467,7 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
         params.batch(**swept)
     elements = {c: v for c, v in mesh.items() if "." in c}
     base = builder.network(params, drive, setup.values)
+    setup.base_system = base.system()
     if elements:
         base.with_values(elements)
     evaluator = evaluator.prepare(builder.natural_frequency(params, setup.values))
@@ -474,18 +475,10 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
     dims = tuple(d for d, _ in axes)
     points = int(np.prod(shape))
 
-    # the variables, from one point
-    first = {c: v[(0,) * v.ndim].reshape((1,) * v.ndim) for c, v in mesh.items()}
-    probe_blocks = _Blocks(axes, tuple((1,) for _ in shape), setup, evaluator)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AccuracyWarning)
-        probe = probe_blocks.evaluate(first)
+    # the variables: the evaluator's own, for this network
     system = base.system()
     declared = evaluator.variables(system)
-    undeclared = [k for k in probe if k not in declared]
-    if undeclared:
-        raise RuntimeError(f"the evaluator returned variables it does not declare: "
-                           f"{', '.join(undeclared)}")
+    probe = list(declared)
     names = list(probe)
     if variables is not None:
         variables = [variables] if isinstance(variables, str) else list(variables)
@@ -552,8 +545,13 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
             if vname not in columns and vname not in setup.values:
                 ds.attrs[f"value_{vname}"] = float(value)
     if compute or scheduler is not None:
-        undefined = sorted(v for v in set(metrics.FIGURES) & set(names)
-                           if np.isnan(ds[v].values).any())
+        undefined = sorted(v for v in names if declared[v].ratio
+                           and np.isnan(ds[v].values).any())
+        nowhere = [v for v in undefined if np.isnan(ds[v].values).all()]
+        if nowhere:
+            raise ValueError(f"{', '.join(nowhere)} undefined at every point of the sweep: "
+                             f"nothing is dissipated (every damping is zero, or a parameter "
+                             f"is so extreme that the motion underflows)")
         if undefined:
             warnings.warn(f"{', '.join(undefined)} undefined (NaN) at the points that dissipate "
                           f"nothing", AccuracyWarning)

@@ -249,6 +249,19 @@ class Terms:
             total = total + value * cache[key]
         return 0.5 * np.asarray(total)
 
+    def mean_abs_product(self, real, imag) -> np.ndarray:
+        r"""The scale of :meth:`mean_product`'s terms: :math:`\tfrac12\sum_{ij}|Q_{ij}|
+        |\hat w_i||\hat w_j|`.
+
+        What the mean power is the cancellation of (a spring's reactive power,
+        say): the round-off of :meth:`mean_product` is a few ``eps`` of it.
+        """
+        total = 0.0
+        for i, j, value in self.entries:
+            total = total + np.abs(value) * np.hypot(real[i], imag[i]) * np.hypot(real[j],
+                                                                                   imag[j])
+        return 0.5 * np.asarray(total)
+
     def linear(self, w) -> np.ndarray:
         """``sum value w_j`` over the entries of a one-row matrix (a signal)."""
         total = 0.0

@@ -229,3 +229,81 @@ def test_random_parameters_over_decades_close_or_are_refused(scales, drive):
     assert np.isfinite(led.residual)
     if any(led[k] != 0 for k in system.losses):
         assert np.isfinite(metrics.ee(led))
+
+
+# ------------------------------------------------ the steady-state path, guarded
+@pytest.mark.parametrize("args, fragment", [
+    # the phasor solve cannot represent the model: the balance does not close
+    (["steady", "--set", "k_skin=1e20", "--json"], "steady state of draft (force drive) "
+                                                   "does not close"),
+    (["sweep", "--param", "k_skin=1e300,1", "--out", "x.nc"], "does not close"),
+    (["steady", "--voltage", "1", "--set", "r_e=1e300", "--json"], "steady state"),
+    (["sweep", "--param", "r_e=1e300,8", "--voltage", "1", "--out", "x.nc"], "steady state"),
+    # the net power is round-off of what the source exchanges
+    (["steady", "--zeta", "0", "--set", "b_skin=1e-320", "--json"], "cannot be resolved"),
+    (["steady", "--frequency", "1e-10", "--json"], "cannot be resolved"),
+    # overflow: a named error, never a null in the JSON
+    (["steady", "--voltage", "1e200", "--json"], "not finite in double precision"),
+    # modes of a model double precision cannot resolve
+    (["modes", "--set", "k_skin=1e20"], "actuator's mode of draft (force drive) cannot be "
+                                        "resolved"),
+    (["modes", "--set", "k_skin=1e40"], "cannot be resolved"),
+    (["modes", "--set", "m_skin=1e-15"], "cannot be resolved"),
+    (["steady", "--at-mode", "--set", "k_skin=1e100"], "cannot be resolved"),
+    # a sweep where nothing is dissipated anywhere
+    (["sweep", "--param", "zeta=0", "--set", "b_skin=0", "--out", "x.nc"],
+     "undefined at every point"),
+])
+def test_the_steady_state_is_refused_where_it_cannot_be_trusted(capsys, tmp_path, monkeypatch,
+                                                               args, fragment):
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, args, fragment)
+    assert not [p for p in os.listdir(tmp_path) if not p.startswith(".")]
+
+
+def test_the_stiff_skin_is_right_where_it_is_accepted(capsys):
+    # up to 1e10 N/m the draft's skin is resolved and its ee converges to the
+    # clamped limit; at 1e14 a warning says how far the balance closes
+    values = []
+    for k in ("1e6", "1e8", "1e10"):
+        assert main(["steady", "--set", f"k_skin={k}", "--json"]) == 0
+        out, err = capsys.readouterr()
+        values.append(json.loads(out)["ee"])
+        assert err == ""
+    assert values[2] == pytest.approx(values[1], rel=1e-3)
+    assert main(["steady", "--set", "k_skin=1e14", "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert "closes only to" in err and json.loads(out)["warnings"]
+
+
+def test_a_lossless_model_has_no_growing_or_overdamped_mode(capsys):
+    assert main(["modes", "--zeta", "0", "--set", "b_skin=0", "--json"]) == 0
+    out = json.loads(capsys.readouterr()[0])
+    kinds = {m["kind"] for m in out["modes"]}
+    assert kinds == {"rigid-body", "oscillatory"}
+    assert all(m["damping_ratio"] is None or m["damping_ratio"] >= 0 for m in out["modes"])
+    assert all(m["eigenvalue_real"] <= 0 for m in out["modes"])
+
+
+@pytest.mark.parametrize("order", [(0.0, 0.1), (0.1, 0.0)])
+def test_a_lossless_point_in_a_sweep_is_nan_in_either_order(order):
+    from lra_lib.sweep import sweep
+
+    with pytest.warns(AccuracyWarning, match="ee, relative_residual undefined"):
+        ds = sweep({"zeta": list(order)}, LRAParameters(b_skin=0.0))
+    lossless = int(np.argmin(order))
+    assert np.isnan(ds["ee"].values[lossless])
+    # the other point dissipates in the LRA's damper only: ee is 0, not undefined
+    assert ds["ee"].values[1 - lossless] == 0 and ds["source_power"].values[1 - lossless] > 0
+
+
+def test_an_undamped_network_at_its_mode_is_refused():
+    p = LRAParameters(zeta=0.0, b_skin=0.0)
+    system = networks.draft(p).system()
+    from lra_lib.model import modes
+
+    f = modes(system).lra_frequency_hz
+    with pytest.raises(ValueError, match="singular"):
+        steady_state(system, f)
+    # off the mode it is a steady state like any other
+    assert np.isfinite(float(steady_state(system, 0.9 * f).amplitude("x_lra")))
