@@ -11,7 +11,7 @@ STAMP  := $(VENV)/.installed
 MATHJAX_VERSION := 3.2.2
 MATHJAX := $(VENV)/mathjax/node_modules/mathjax/es5/tex-mml-chtml.js
 
-.PHONY: venv test book pdf browser chromium lab bench nbref clean
+.PHONY: venv test book check-set pdf browser chromium lab bench nbref clean
 
 venv: $(STAMP)
 
@@ -43,10 +43,19 @@ $(MATHJAX):
 # and lists the book's findings that do not hold for them. SET reaches the
 # build through the environment, never through a shell command line.
 SET ?=
+# make exports command-line variables to recipes, and expands them to do so:
+# SET='$(shell ...)' would run. SET is never exported; its text goes to the
+# build as LRA_SET, unexpanded.
+unexport SET
 
 book: export LRA_SET = $(value SET)
 book: $(STAMP) $(MATHJAX)
 	$(BIN)/python -m lra_lib.book build
+
+# `make check-set SET=...` says whether SET is valid, without building.
+check-set: export LRA_SET = $(value SET)
+check-set: $(STAMP)
+	$(BIN)/python -m lra_lib.book check
 
 # Debian's Chromium and its driver, for the PDF and the browser test: installed
 # with apt when missing and this is root; otherwise a message saying what to install.

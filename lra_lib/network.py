@@ -314,6 +314,7 @@ class Network:
                     raise ValueError(f"connection {c.name!r}: {el!r} is not a spring or "
                                      f"damper attached to {c.body!r}")
         _unique(self.flow_names, "flow")
+        _unique(self.signal_names, "signal")
 
     # -------------------------------------------------------------- variants
     def with_drive(self, drive: str) -> "Network":
@@ -473,6 +474,16 @@ class Network:
         names += [d.name for d in self.dampers] + [c.name for c in self.connections]
         if self.drive != "force":
             names += ["supply", "copper_loss"]
+        return tuple(names)
+
+    @property
+    def signal_names(self) -> tuple:
+        """Every signal this network's system has: a connection's force must not be
+        named as a body's displacement (``Connection("x")`` on a body ``force``)."""
+        names = [f"{p}_{b.name}" for b in self.bodies for p in ("x", "v", "a")]
+        names += ["stroke", "force"] + [f"{c.name}_force" for c in self.connections]
+        if self.drive != "force":
+            names += ["current", "voltage", "back_emf"]
         return tuple(names)
 
     # ------------------------------------------------------ second-order form

@@ -23,11 +23,33 @@ from __future__ import annotations
 
 import dataclasses
 import numbers
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["LRAParameters", "ParameterBatch", "DRAFT_B_SKIN", "GROUPS"]
+__all__ = ["LRAParameters", "ParameterBatch", "DRAFT_B_SKIN", "GROUPS", "parse_number"]
+
+#: Plain decimal notation, the only form a value given as text may take.
+_DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$", re.ASCII)
+
+
+def parse_number(text) -> float:
+    """A number written in plain decimal notation (``0.25``, ``-2e-3``), nothing else.
+
+    Python's ``float`` also reads ``1_000``, ``inf``, ``nan`` and digits of
+    other scripts; a value typed as text is refused unless it is plain.
+
+    Raises
+    ------
+    ValueError
+        ``"'x' is not a number ..."``.
+    """
+    text = str(text).strip()
+    if not _DECIMAL.match(text):
+        raise ValueError(f"{text!r} is not a number (plain decimal notation, e.g. 0.25 or "
+                         f"2e-3)")
+    return float(text)
 
 #: Mean of the per-contact skin damping range 0.75-2.38 N s/m of
 #: Lindsay, Adams & Hannaford (WHC 2013), as the draft's Appendix uses. [N s/m]
@@ -260,10 +282,12 @@ class LRAParameters(_Derived):
             if not sep or not name:
                 raise ValueError(f"expected NAME=VALUE, got {item!r}")
             _check_names({name: None})
+            if name in changes:
+                raise ValueError(f"{name} is given twice")
             try:
-                value = float(text)
+                value = parse_number(text)
             except ValueError:
-                raise ValueError(f"{name}: {text!r} is not a number") from None
+                raise ValueError(f"{name}: {text.strip()!r} is not a number") from None
             if name == "n_contact":
                 if not value.is_integer():
                     raise ValueError(f"n_contact must be an integer >= 1, got {text.strip()!r}")

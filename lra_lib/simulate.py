@@ -398,6 +398,9 @@ def simulate(system: LinearSystem, t: np.ndarray, u: np.ndarray,
     if system.batch_shape:
         raise ValueError(f"simulate takes one system, got a batch of shape {system.batch_shape}")
     t = np.asarray(t, dtype=float)
+    if np.iscomplexobj(u):
+        raise ValueError("the input u must be real (a force, current or voltage against "
+                         "time), got complex values")
     u = np.asarray(u, dtype=float)
     dt = time_step(t)
     if u.shape != t.shape:

@@ -254,15 +254,77 @@ class _Setup:
         return system, f
 
 
+def scheduler_address(text: str) -> str:
+    """A Dask scheduler's address, ``tcp://HOST:PORT`` (or ``HOST:PORT``), checked.
+
+    Raises
+    ------
+    ValueError
+        For another protocol (tls, ucx, inproc: not supported here) or an
+        address without a host and a port number.
+    """
+    import re
+
+    text = str(text).strip()
+    if "://" in text:
+        protocol, _, rest = text.partition("://")
+        if protocol != "tcp":
+            raise ValueError(f"--scheduler: {text!r}: only tcp:// addresses are supported "
+                             f"(tcp://HOST:PORT)")
+    else:
+        rest = text
+    match = re.fullmatch(r"(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]+):(\d{1,5})", rest)
+    if not match or not 0 < int(match.group(2)) < 65536:
+        raise ValueError(f"--scheduler: {text!r} is not a scheduler's address "
+                         f"(tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786)")
+    return f"tcp://{rest}"
+
+
+def _probe(address: str, timeout: float = 10.0) -> None:
+    """Refuse an address where no Dask scheduler answers within ``timeout`` seconds.
+
+    A scheduler greets a new connection with its handshake at once; a silent
+    service would hold the client's handshake for ever (its timeout covers
+    only the connection).
+    """
+    import socket
+
+    host, _, port = address[len("tcp://"):].rpartition(":")
+    host = host.strip("[]")
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout) as sock:
+            sock.settimeout(timeout)
+            if not sock.recv(1):
+                raise ValueError(f"cannot reach the Dask scheduler at {address}: it closed "
+                                 f"the connection")
+    except socket.timeout:
+        raise ValueError(f"cannot reach the Dask scheduler at {address}: nothing answered "
+                         f"within {timeout:g} s (is a Dask scheduler listening there?)") from None
+    except OSError as exc:
+        raise ValueError(f"cannot reach the Dask scheduler at {address}: "
+                         f"{exc.strerror or exc}") from None
+
+
 def _client(scheduler):
+    import dask
     import distributed
 
     if isinstance(scheduler, distributed.Client):
         return scheduler, False
+    if str(scheduler).startswith("inproc://"):
+        address = str(scheduler)            # a scheduler of this very process (Python only)
+    else:
+        address = scheduler_address(scheduler)
+        _probe(address)
     try:
-        return distributed.Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False), True
+        # the timeouts cover the handshake too: a silent service answers nothing
+        with dask.config.set({"distributed.comm.timeouts.connect": CONNECT_TIMEOUT}):
+            return distributed.Client(address, timeout=CONNECT_TIMEOUT,
+                                      set_as_default=False), True
     except (OSError, TimeoutError, ValueError) as exc:
-        raise ValueError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
+        raise ValueError(f"cannot reach the Dask scheduler at {address}: "
+                         f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") \
+            from None
 
 
 def _compute(arr, name, n_blocks, scheduler, workers, progress):
@@ -276,12 +338,14 @@ def _compute(arr, name, n_blocks, scheduler, workers, progress):
 
     client, owned = _client(scheduler)
     try:
-        persisted = client.persist(arr)
-        futures = distributed.futures_of(persisted)
-        for done, _ in enumerate(distributed.as_completed(futures), 1):
-            if progress is not None:
-                progress(done, len(futures))
-        return client.compute(persisted).result()
+        # the client is this computation's own: current here, never the default
+        with client.as_current():
+            persisted = client.persist(arr)
+            futures = distributed.futures_of(persisted)
+            for done, _ in enumerate(distributed.as_completed(futures), 1):
+                if progress is not None:
+                    progress(done, len(futures))
+            return client.compute(persisted).result()
     finally:
         if owned:
             client.close()

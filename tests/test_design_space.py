@@ -311,3 +311,82 @@ def test_sweep_bench_reports_its_figures():
     assert big["best_supply_to_skin_efficiency"] == pytest.approx(
         float(whole["supply_to_skin_efficiency"].max()), rel=1e-12)
     assert big["peak_rss_bytes"] > 50 * 2**20       # an interpreter with NumPy, measured
+
+
+def _free_port():
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_real_cluster_of_separate_processes(tmp_path):
+    # as a user runs it: a scheduler and two workers, each a process of its own,
+    # and the lra command a third; the blocks give the local result bit for bit
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    pytest.importorskip("distributed")
+    dask = str(Path(sys.executable).with_name("dask"))
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)]
+    try:
+        for _ in range(2):
+            procs.append(subprocess.Popen([dask, "worker", address, "--nthreads", "1",
+                                           "--no-dashboard"], stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL))
+        import distributed
+        deadline = time.monotonic() + 60
+        with distributed.Client(address, timeout="30s") as client:   # only to wait
+            while len(client.scheduler_info()["workers"]) < 2:
+                assert time.monotonic() < deadline, "the workers did not join"
+                time.sleep(0.5)
+        lra = str(Path(sys.executable).with_name("lra"))
+        args = ["sweep", "--param", "zeta=geom:0.01:1:4", "--param", "ratio=0.9:1.1:7",
+                "--voltage", "1", "--chunk-points", "7"]
+        remote, local = tmp_path / "remote.nc", tmp_path / "local.nc"
+        done = subprocess.run([lra, *args, "--scheduler", address, "--out", str(remote)],
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
+        subprocess.run([lra, *args, "--out", str(local)], check=True, capture_output=True,
+                       timeout=120)
+        _identical(load_dataset(remote), load_dataset(local))
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+@pytest.mark.parametrize("address, match", [
+    ("tls://localhost:1", "only tcp:// addresses"), ("ucx://h:1", "only tcp:// addresses"),
+    ("", "is not a scheduler's address"), ("tcp://[::1:8786", "is not a scheduler's address"),
+    ("http://x", "only tcp://"), ("tcp://host:99999", "is not a scheduler's address"),
+])
+def test_malformed_scheduler_addresses_are_one_line(capsys, address, match):
+    assert main(["sweep", "--param", "zeta=0.1", "--scheduler", address, "--out", "x.nc"]) == 2
+    out, err = capsys.readouterr()
+    assert match in err and len(err.strip().splitlines()) == 1 and out == ""
+
+
+def test_a_silent_service_is_refused_in_bounded_time(monkeypatch):
+    import socket
+    import time
+
+    monkeypatch.setattr("lra_lib.sweep._probe.__defaults__", (1.0,))
+    with socket.socket() as server:
+        server.bind(("127.0.0.1", 0))
+        server.listen(1)
+        t0 = time.monotonic()
+        with pytest.raises(ValueError, match="nothing answered within 1 s"):
+            sweep({"zeta": [0.1]}, scheduler=f"tcp://127.0.0.1:{server.getsockname()[1]}")
+        assert time.monotonic() - t0 < 10

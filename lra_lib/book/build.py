@@ -207,6 +207,7 @@ def main(argv=None) -> int:
         except ValueError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
+        print(f"SET is valid: {' '.join(set_items()) or '(empty: the draft study)'}")
         return 0
     print("usage: python -m lra_lib.book build | pdf | check", file=sys.stderr)
     return 2

@@ -21,7 +21,7 @@ import json
 import os
 import re
 
-from ..parameters import LRAParameters
+from ..parameters import LRAParameters, parse_number
 
 __all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "study_network", "banner",
            "show_banner",
@@ -110,7 +110,7 @@ def study_network(text: str | None = None):
     values = {}
     for name, value in texts.items():
         try:
-            values[name] = float(value)
+            values[name] = parse_number(value)
         except ValueError:
             raise ValueError(f"{SET_ENV}: {name}: {value.strip()!r} is not a number") from None
     try:

@@ -14,7 +14,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 
-from ..parameters import LRAParameters
+from ..parameters import LRAParameters, parse_number
 
 __all__ = ["Parser", "Setup", "UsageError", "ACTUATOR_NAMES", "add_common", "add_drive",
            "add_frequency", "drive_of", "frequency_of", "setup_of", "finite", "positive",
@@ -25,8 +25,6 @@ __all__ = ["Parser", "Setup", "UsageError", "ACTUATOR_NAMES", "add_common", "add
 ACTUATOR_NAMES = ("draft", "g1040003d")
 #: The drives and their units.
 DRIVE_UNITS = {"force": "N", "current": "A", "voltage": "V"}
-#: Plain decimal notation, the only form a value may take on the command line.
-_DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$", re.ASCII)
 
 
 class UsageError(ValueError):
@@ -48,10 +46,7 @@ def say(text):
 # ----------------------------------------------------------------- argument types
 def number(text) -> float:
     """A number in plain decimal notation (``1.5``, ``-2e-3``); nothing else."""
-    text = str(text).strip()
-    if not _DECIMAL.match(text):
-        raise ValueError(f"{text!r} is not a number (plain decimal notation, e.g. 0.25 or 2e-3)")
-    return float(text)
+    return parse_number(text)
 
 
 def finite(text):
