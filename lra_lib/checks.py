@@ -59,7 +59,14 @@ class MemoryLimitError(ValueError):
 
 
 class ResultTooLargeError(MemoryLimitError):
-    """A sweep's result larger than its memory limit: it can be written block by block."""
+    """A sweep's result larger than its memory limit: it can be written block by block.
+
+    ``nbytes`` is the result's size, what a file of it needs at least. [B]
+    """
+
+    def __init__(self, message, nbytes=None):
+        super().__init__(message)
+        self.nbytes = nbytes
 
 
 def _warn(message):
@@ -141,6 +148,9 @@ def check_memory(nbytes, what: str, limit: float | None = None,
     """
     limit = DEFAULT_MEMORY_LIMIT if limit is None else float(limit)
     if not math.isfinite(nbytes) or nbytes > limit:
+        if issubclass(error, ResultTooLargeError):
+            raise error(f"{what} would need about {format_bytes(nbytes)} of memory, more "
+                        f"than the limit of {format_bytes(limit)}", nbytes)
         raise error(f"{what} would need about {format_bytes(nbytes)} of memory, more than "
                          f"the limit of {format_bytes(limit)}")
 

@@ -25,6 +25,7 @@ Range(name='m2', low=0.1, high=0.45, log=False)
 
 from __future__ import annotations
 
+import re
 from typing import NamedTuple
 
 import numpy as np
@@ -89,14 +90,21 @@ def _number(name, text):
     return value
 
 
+#: The most values one axis of a grid may have (80 MB of coordinates): checked
+#: from its count, before any value is made. [-]
+MAX_AXIS = 10**7
+
+
 def _count(name, text):
-    try:
-        n = int(text)
-    except ValueError:
+    if not re.fullmatch(r"\s*\+?\d+\s*", text, re.ASCII):
         raise ValueError(f"{name}: the number of values {text.strip()!r} is not an "
-                         f"integer") from None
+                         f"integer")
+    n = int(text)
     if n < 1:
         raise ValueError(f"{name}: the number of values must be >= 1, got {n}")
+    if n > MAX_AXIS:
+        raise ValueError(f"{name}: {n:,} values on one axis is more than a sweep's "
+                         f"{MAX_AXIS:,}; sample the space (--sample) or split the sweep")
     return n
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["atomic_write", "check_writable", "UNIT_SUFFIXES", "suffixed", "save_dataset",
+__all__ = ["atomic_write", "atomic_write_all", "check_space", "check_writable", "UNIT_SUFFIXES", "suffixed", "save_dataset",
            "load_dataset", "DATASET_FORMATS"]
 
 #: Unit -> suffix of a name at the edge (CSV, JSON): ``source_power`` [W] ->
@@ -98,6 +98,67 @@ def atomic_write(path, write) -> Path:
     return path
 
 
+def atomic_write_all(writers) -> list:
+    """Write several files, each through ``write(temporary_path)``, all or none.
+
+    Every temporary file is written in full before any is renamed into
+    place: a failed write (a full disk, a file-size limit) leaves every target
+    as it was.
+
+    Parameters
+    ----------
+    writers : dict of path -> callable
+    """
+    done = []
+    try:
+        for path, write in writers.items():
+            path = Path(path)
+            fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
+                                       prefix=f".{path.name}.", suffix=path.suffix)
+            os.close(fd)
+            done.append((tmp, path))
+            write(tmp)
+            os.chmod(tmp, 0o666 & ~_UMASK)
+        for tmp, path in done:
+            os.replace(tmp, path)
+    except BaseException:
+        for tmp, _ in done:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        raise
+    return [path for _, path in done]
+
+
+def check_space(path, nbytes: float) -> None:
+    """Refuse a write of about ``nbytes`` that the disk or the file-size limit cannot take.
+
+    Checked before the write, so that a full disk is a one-line error, not a
+    library's failure halfway through a file.
+
+    Raises
+    ------
+    OSError
+        With the size, the free space or the limit.
+    """
+    import resource
+    import shutil
+
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    free = shutil.disk_usage(folder).free
+    if nbytes > free:
+        raise OSError(f"writing {path.name} needs about {_mb(nbytes)}, and {folder} has "
+                      f"{_mb(free)} free")
+    soft, _ = resource.getrlimit(resource.RLIMIT_FSIZE)
+    if soft != resource.RLIM_INFINITY and nbytes > soft:
+        raise OSError(f"writing {path.name} needs about {_mb(nbytes)}, more than this "
+                      f"process's file-size limit of {_mb(soft)} (ulimit -f)")
+
+
+def _mb(n):
+    return f"{n / 1e6:.3g} MB"
+
+
 def _jsonable(value):
     if isinstance(value, (np.generic,)):
         return value.item()
@@ -130,6 +191,7 @@ def save_dataset(ds, path, progress=None, memory_limit: float | None = None) -> 
             if out[name].dtype == bool:
                 out[name] = out[name].astype("int8")
                 out[name].attrs["flag"] = "boolean (1 = true)"
+        check_space(path, 1.1 * sum(8.0 * v.size for v in out.variables.values()) + 65536)
         if blocks and progress is not None:
             def write(tmp):
                 with progress_callback(blocks, progress):
@@ -156,9 +218,11 @@ def save_dataset(ds, path, progress=None, memory_limit: float | None = None) -> 
                                         **{k: _jsonable(a) for k, a in ds[c].attrs.items()}}
                              for c in extra},
             "attrs": {k: _jsonable(v) for k, v in ds.attrs.items()}}
-    atomic_write(path, lambda tmp: frame.to_csv(tmp, index=False, float_format="%.17g"))
-    atomic_write(Path(str(path) + ".json"),
-                 lambda tmp: Path(tmp).write_text(json.dumps(meta, indent=1)))
+    # the CSV and its sidecar are a pair: both written in full, then both renamed
+    text = json.dumps(meta, indent=1)
+    check_space(path, 24.0 * frame.size + len(text))
+    atomic_write_all({path: lambda tmp: frame.to_csv(tmp, index=False, float_format="%.17g"),
+                      Path(str(path) + ".json"): lambda tmp: Path(tmp).write_text(text)})
     return path
 
 
@@ -169,6 +233,35 @@ def _computed(ds, blocks, progress):
         return ds.compute()
     with progress_callback(blocks, progress):
         return ds.compute()
+
+
+def _check_sidecar(meta, sidecar):
+    """Refuse a sidecar that is not what :func:`save_dataset` writes, naming the field."""
+    def bad(what):
+        raise ValueError(f"{sidecar}: not a sweep's sidecar: {what}")
+
+    if not isinstance(meta, dict):
+        bad("it is not a JSON object")
+    dims, sizes = meta.get("dims"), meta.get("sizes")
+    if not isinstance(dims, dict) or not all(isinstance(k, str) and isinstance(v, str)
+                                             for k, v in dims.items()):
+        bad("'dims' must map each dimension to its column")
+    if not isinstance(sizes, dict) or set(sizes) != set(dims) or not all(
+            isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in sizes.values()):
+        bad("'sizes' must give a whole number > 0 for every dimension")
+    for key in ("variables", "extra_coords"):
+        table = meta.get(key, {})
+        if not isinstance(table, dict) or not all(
+                isinstance(m, dict) and isinstance(m.get("name"), str) for m in table.values()):
+            bad(f"'{key}' must map each column to an object with its 'name'")
+    for column, m in meta.get("extra_coords", {}).items():
+        if not isinstance(m.get("dims"), list) or not set(m["dims"]) <= set(dims):
+            bad(f"extra coordinate {column!r}: 'dims' must list some of the dimensions")
+    for key in ("coords", "attrs"):
+        if not isinstance(meta.get(key, {}), dict):
+            bad(f"'{key}' must be an object")
+    if not set(meta.get("coords", {})) <= set(dims.values()):
+        bad("'coords' names a column that is not a dimension's")
 
 
 def load_dataset(path):
@@ -204,11 +297,12 @@ def load_dataset(path):
         raise ValueError(f"{path}: no sidecar {sidecar.name} with the sweep's dimensions")
     try:
         meta = json.loads(sidecar.read_text())
-        dims = meta["dims"]
         frame = pd.read_csv(path)
-    except (json.JSONDecodeError, KeyError, TypeError, pd.errors.ParserError,
-            pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+    except (json.JSONDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError,
+            UnicodeDecodeError) as exc:
         raise ValueError(f"{path}: not a sweep ({type(exc).__name__}: {exc})") from None
+    _check_sidecar(meta, sidecar)
+    dims = meta["dims"]
     missing = [c for c in list(dims.values()) + list(meta.get("variables", {}))
                if c not in frame.columns]
     if missing:

@@ -500,6 +500,15 @@ def _categorical(categories, grid, params, network, common):
     return out.transpose(dim, ...)
 
 
+def _resident_bytes() -> float:
+    """This process's resident memory now (the interpreter and its libraries). [B]"""
+    try:
+        with open("/proc/self/statm") as fh:
+            return float(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+
+
 def _positive_int(name, value, optional=False):
     if optional and value is None:
         return None
@@ -552,15 +561,17 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
                              f"{', '.join(probe)}")
         names = list(dict.fromkeys(variables))
 
-    # memory: the result (when computed), and the blocks in flight
+    # memory: the result (when computed), and the blocks in flight; the blocks
+    # share the limit with what this process already holds
     workers = workers or os.cpu_count() or 1
     limit = DEFAULT_MEMORY_LIMIT if memory_limit is None else float(memory_limit)
+    block_limit = max(limit / 4, limit - _resident_bytes())
     if compute:
         check_memory(points * len(names) * 8.0,
                      f"the result of a sweep of {points:,} points ({len(names)} variables; "
                      f"pass compute=False, or lra sweep --out FILE.nc, to write it block by "
                      f"block, or choose fewer variables)", limit, ResultTooLargeError)
-    chunks = evaluator.chunks(shape, limit, workers, len(probe), system, chunk_points)
+    chunks = evaluator.chunks(shape, block_limit, workers, len(probe), system, chunk_points)
     blocks = _Blocks(axes, chunks, setup, evaluator, names)
 
     import dask.array as da

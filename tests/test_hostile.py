@@ -307,3 +307,70 @@ def test_an_undamped_network_at_its_mode_is_refused():
         steady_state(system, f)
     # off the mode it is a steady state like any other
     assert np.isfinite(float(steady_state(system, 0.9 * f).amplitude("x_lra")))
+
+
+# ------------------------------------------------------- interrupted, and files
+@pytest.mark.parametrize("sig, code, word", [("SIGTERM", 143, "terminated"),
+                                             ("SIGINT", 130, "interrupted")])
+def test_a_stopped_sweep_leaves_no_file(tmp_path, sig, code, word):
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    lra = str(Path(sys.executable).with_name("lra"))
+    out = tmp_path / "big.nc"
+    proc = subprocess.Popen([lra, "sweep", "--param", "m2=0.1:0.45:2000", "--param",
+                             "zeta=geom:0.01:1:2000", "--param", "ratio=0.9:1.1:20",
+                             "--memory", "200MB", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not list(tmp_path.glob(".big.nc.*")):       # the streamed file has begun
+            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
+            time.sleep(0.1)
+        proc.send_signal(getattr(signal, sig))
+        t0 = time.monotonic()
+        _, err = proc.communicate(timeout=20)
+        assert time.monotonic() - t0 < 5                    # promptly
+    finally:
+        proc.kill()
+    assert proc.returncode == code
+    lines = [line for line in err.strip().splitlines() if not line.startswith("sweep:")]
+    assert len(lines) == 1 and word in lines[0], err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_csv_and_its_sidecar_are_written_together(tmp_path, capsys, monkeypatch):
+    import resource
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "--param", "m2=0.2,0.3", "--out", "x.csv"]) == 0
+    capsys.readouterr()
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (4096, hard))
+    try:
+        refused(capsys, ["sweep", "--param", "m2=0.2:0.3:40", "--param", "zeta=0.01,0.1",
+                         "--out", "x.csv"], "file-size limit")
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+    assert main(["plot", "x.csv", "--quantity", "ee", "--out", "x.png"]) == 0
+
+
+@pytest.mark.parametrize("change, fragment", [
+    (lambda m: m.update(dims="m2"), "'dims' must map each dimension"),
+    (lambda m: next(iter(m["variables"].values())).pop("name"), "'variables' must map"),
+    (lambda m: m.update(sizes={"m2": "2"}), "'sizes' must give a whole number"),
+    (lambda m: m.update(coords=[]), "'coords' must be an object"),
+])
+def test_a_broken_sidecar_is_one_line(capsys, tmp_path, monkeypatch, change, fragment):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "--param", "m2=0.2,0.3", "--out", "x.csv"]) == 0
+    capsys.readouterr()
+    meta = json.loads((tmp_path / "x.csv.json").read_text())
+    change(meta)
+    (tmp_path / "x.csv.json").write_text(json.dumps(meta))
+    refused(capsys, ["plot", "x.csv", "--quantity", "ee", "--out", "p.png"], fragment)

@@ -177,3 +177,38 @@ def test_a_chapter_rerun_on_a_network_file(monkeypatch):
     text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
                      for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     assert "wrist.toml" in text
+
+
+@pytest.mark.parametrize("form", ["$(shell touch {m})", "${{shell touch {m}}}",
+                                  "$(eval X:=1)$(shell touch {m})"])
+def test_make_never_expands_set(tmp_path, form):
+    # make expands a variable it exports; SET is never exported, so its text
+    # reaches the build as it is (and is then refused as a parameter)
+    import subprocess
+
+    marker = tmp_path / "ran"
+    proc = subprocess.run(["make", "--no-print-directory", "check-set",
+                           "SET=" + form.format(m=marker)], cwd=nbref.ROOT,
+                          capture_output=True, text=True, timeout=120)
+    assert not marker.exists()
+    assert proc.returncode != 0 and "LRA_SET" in proc.stderr
+
+
+def test_make_check_set_accepts_a_valid_set():
+    import subprocess
+
+    proc = subprocess.run(["make", "--no-print-directory", "check-set",
+                           "SET=m2=0.2 network=examples/wrist.toml"], cwd=nbref.ROOT,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "SET is valid: m2=0.2 network=examples/wrist.toml" in proc.stdout
+
+
+def test_a_long_set_has_a_short_folder():
+    from lra_lib.book.build import _output_folder  # the folder rule itself
+
+    long = ["m2=0.2" + "0" * 260]
+    name = _output_folder(long)
+    assert len(name) <= 80 and name.startswith("set-m2=0.2")
+    assert name != _output_folder(["m2=0.2" + "0" * 259 + "1"])      # told apart
+    assert _output_folder(["n_contact=2", "m2=0.18"]) == "set-n_contact=2_m2=0.18"

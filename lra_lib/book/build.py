@@ -22,7 +22,15 @@ __all__ = ["build_book", "book_pages", "build_pdf", "main"]
 
 
 def _output_folder(items) -> str:
-    return "set-" + re.sub(r"[^A-Za-z0-9.=_-]", "_", "_".join(items))
+    """The build folder's name for ``items``: readable, and short enough for any file
+    system (a long SET is cut and told apart by a hash of the whole)."""
+    import hashlib
+
+    name = "set-" + re.sub(r"[^A-Za-z0-9.=_-]", "_", "_".join(items))
+    if len(name) > 80:
+        digest = hashlib.sha256(" ".join(items).encode()).hexdigest()[:12]
+        name = f"{name[:60]}-{digest}"
+    return name
 
 
 def _absolute_network(item: str, base: Path) -> str:

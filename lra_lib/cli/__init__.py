@@ -42,7 +42,10 @@ from __future__ import annotations
 
 import importlib
 import json
+import os
+import signal
 import sys
+import threading
 import warnings
 
 from .common import Parser, UsageError
@@ -93,13 +96,45 @@ def _error(message) -> int:
     return 2
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that every file being written is cleaned up."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated
+
+
+def _stop(code: int, what: str) -> int:
+    """Say why the command stopped, and stop at once: the threads of a sweep still
+    computing a block are not waited for (their files were cleaned up as the
+    interruption unwound)."""
+    print(f"lra: {what}", file=sys.stderr, flush=True)
+    sys.stdout.flush()
+    os._exit(code)
+
+
 def main(argv=None) -> int:
     """Run the ``lra`` command; returns the exit status.
 
     Every failure is one line on stderr and status 2; a result that is
     legitimate but limited is printed with its warnings (each on stderr, and
-    listed under ``warnings`` in the JSON).
+    listed under ``warnings`` in the JSON). Ctrl-C stops it with one line and
+    status 130, SIGTERM with status 143; either removes the file being written.
     """
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _on_sigterm)
+        if hasattr(signal, "SIGXFSZ"):
+            # a file-size limit makes a write fail (and be cleaned up), not kill us
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        return _stop(130, "interrupted; no file was left half-written")
+    except _Terminated:
+        return _stop(143, "terminated; no file was left half-written")
+
+
+def _main(argv=None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -72,7 +72,7 @@ def run(args, setup):
 
     from ..checks import ResultTooLargeError
     from ..grids import parse_values, sample
-    from ..io import DATASET_FORMATS, check_writable, save_dataset
+    from ..io import DATASET_FORMATS, check_space, check_writable, save_dataset
     from ..sweep import draft_study, sweep
 
     check_writable(args.out, DATASET_FORMATS)
@@ -117,10 +117,12 @@ def run(args, setup):
                       chunk_points=args.chunk_points, scheduler=args.scheduler)
         try:
             ds = sweep(grid, **kwargs)
-        except ResultTooLargeError:
-            # a result larger than memory goes to the netCDF file block by block
+        except ResultTooLargeError as exc:
+            # a result larger than memory goes to the netCDF file block by block,
+            # if the disk can take it: checked before a block is planned
             if not (args.out.endswith(".nc") and args.scheduler is None):
                 raise
+            check_space(args.out, exc.nbytes)
             ds = sweep(grid, compute=False, **kwargs)
     seconds_eval = time.perf_counter() - t0
     save_dataset(ds, args.out, progress=progress)
