@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
+from .checks import MIN_SAMPLES_PER_PERIOD
 from .drives import time_grid
 from .haptics import vibration_envelope
 from .model import modes
@@ -288,6 +289,10 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
     f = m.lra_frequency_hz if frequency is None else float(frequency)
     if not (np.isfinite(f) and f > 0):
         raise ValueError(f"frequency must be finite and > 0 Hz, got {f:g}")
+    if f * dt > 1.0 / MIN_SAMPLES_PER_PERIOD:
+        raise ValueError(f"a drive at {f:g} Hz is sampled {1 / (f * dt):.3g} times a period "
+                         f"by the jig's run (dt = {dt:g} s); at least {MIN_SAMPLES_PER_PERIOD} "
+                         f"are needed: drive at most {1 / (MIN_SAMPLES_PER_PERIOD * dt):g} Hz")
     q = 1.0 / (2 * m.lra_damping_ratio)
     amp = voltage_rms * np.sqrt(2)
     s = steady_state(system, f, amp)

@@ -107,10 +107,11 @@ def pulse_train(t: np.ndarray, frequency: float, amplitude: float = 1.0) -> np.n
     _check_positive("frequency", frequency, "Hz")
     dt = time_step(t)
     period = int(1.0 / frequency / dt)
-    if period < 3:
+    if period <= 3:
         raise ValueError(
-            f"pulse period int(1/(f dt)) = {period} samples is shorter than the "
-            f"3-sample pulse (frequency = {show(frequency)} Hz, dt = {show(dt)} s)")
+            f"a pulse train at {show(frequency)} Hz sampled every {show(dt)} s has a period "
+            f"of {period} samples, no longer than its 3-sample pulse (the drive would be a "
+            f"constant); lower the frequency or dt")
     phase = np.arange(len(t)) % period
     high = (phase == 0) | (phase == period - 1) | (phase == period - 2)
     return np.where(high, float(amplitude), 0.0)

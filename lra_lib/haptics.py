@@ -23,6 +23,7 @@ import scipy.signal
 from .checks import check_sampling, show
 from .ledger import energy_ledger
 from .metrics import exceeds_stroke_limit, peak
+from .model import check_resolved
 from .simulate import Trajectory, block_starts
 from .system import LinearSystem
 
@@ -479,6 +480,7 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
         an undamped system, or ``record`` for more than one event.
     """
     _skin_signals(system)
+    check_resolved(system)
     shape = system.batch_shape
     f = np.asarray(frequency, dtype=float)
     try:

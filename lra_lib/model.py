@@ -22,7 +22,8 @@ from .networks import build
 from .parameters import LRAParameters
 from .system import LinearSystem
 
-__all__ = ["Modes", "modes", "lra_modes", "undamped_frequencies", "critical_damping_ratio"]
+__all__ = ["Modes", "modes", "lra_modes", "check_resolved", "undamped_frequencies",
+           "critical_damping_ratio"]
 
 
 @dataclass(frozen=True)
@@ -105,7 +106,7 @@ def modes(system: LinearSystem) -> Modes:
     if not np.all(np.isfinite(a)):
         raise ValueError(f"the state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
-    _check_resolved(system, a)
+    check_resolved(system, a)
     lam, vec = np.linalg.eig(a)
     lam = _snapped(lam, a, _lossless(system))
     order = np.lexsort((lam.imag, np.abs(lam)))
@@ -171,14 +172,15 @@ def _actuator_rate(system):
         return np.sqrt(stiffness / mass)
 
 
-def _check_resolved(system, a):
-    """Refuse an actuator's mode that double precision cannot resolve.
+def check_resolved(system, a=None):
+    """Refuse a model whose actuator's mode double precision cannot resolve.
 
     An eigenvalue of A is computed to about ``eps ||A||`` (the model's fastest
     rate: a very stiff or very light element); the actuator's mode, near its
     own rate sqrt(K1 / M1), is reported only where that is below
     :data:`MODE_RTOL` of it.
     """
+    a = system.a if a is None else a
     norm = _norm(a)
     error = np.finfo(float).eps * norm
     rate = np.broadcast_to(_actuator_rate(system), np.shape(norm))
@@ -239,7 +241,7 @@ def lra_modes(system: LinearSystem):
     if not np.all(np.isfinite(a)):
         raise ValueError(f"a state matrix of {system.name} is not finite "
                          f"(a parameter is too large or too small for double precision)")
-    _check_resolved(system, a)
+    check_resolved(system, a)
     lam, vec = np.linalg.eig(a)
     lam = _snapped(lam, a, _lossless(system))
     _, k = _recognised(lam, vec, system)

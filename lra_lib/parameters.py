@@ -99,8 +99,15 @@ class _Derived:
         return self.n_contact * self.m_skin
 
 
+#: The most contacts a count may be. [-]
+MAX_COUNT = 10**6
+
+
 def _check(name, value, rule, unit):
     """One field's value, validated; the message names it. Returns the value."""
+    if rule == "count" and isinstance(value, int) and not isinstance(value, bool) \
+            and value > MAX_COUNT:
+        raise ValueError(f"{name} must be an integer from 1 to {MAX_COUNT:,}, got {value:g}")
     arr = np.asarray(value)
     if arr.dtype == bool or not (np.issubdtype(arr.dtype, np.integer)
                                  or np.issubdtype(arr.dtype, np.floating)):
@@ -116,9 +123,11 @@ def _check(name, value, rule, unit):
     if rule == "non-negative" and np.any(arr < 0):
         bad = arr[arr < 0].flat[0] if arr.ndim else arr
         raise ValueError(f"{name} must be >= 0{suffix}, got {float(bad)!r}")
-    if rule == "count" and (np.any(arr < 1) or np.any(arr != np.round(arr))):
-        bad = arr[(arr < 1) | (arr != np.round(arr))].flat[0] if arr.ndim else arr
-        raise ValueError(f"{name} must be an integer >= 1, got {float(bad):g}")
+    if rule == "count" and (np.any(arr < 1) or np.any(arr != np.round(arr))
+                            or np.any(arr > MAX_COUNT)):
+        bad = arr[(arr < 1) | (arr != np.round(arr)) | (arr > MAX_COUNT)].flat[0] \
+            if arr.ndim else arr
+        raise ValueError(f"{name} must be an integer from 1 to {MAX_COUNT:,}, got {float(bad):g}")
     return arr
 
 

@@ -471,6 +471,10 @@ def _categorical(categories, grid, params, network, common):
     """One sweep per name of the first categorical dimension, joined along it."""
     from .actuators import ACTUATORS, actuator
 
+    if not grid and not common.get("sample"):
+        raise ValueError(f"a {' and '.join(k for k, _ in categories)} dimension joins sweeps "
+                         f"over the same numeric dimensions: give at least one too (for "
+                         f"example --param ratio=1)")
     (dim, names), rest = categories[0], dict(categories[1:])
     names = [names] if isinstance(names, str) else list(names)
     known = NETWORKS if dim == "network" else ACTUATORS

@@ -49,7 +49,7 @@ def test_sine_and_burst():
 
 @pytest.mark.parametrize("call, match", [
     (lambda t: drives.sine(t, -1.0), "frequency must be a finite number > 0 Hz"),
-    (lambda t: drives.pulse_train(t, 6000.0), "shorter than the 3-sample pulse"),
+    (lambda t: drives.pulse_train(t, 6000.0), "no longer than its 3-sample pulse"),
     (lambda t: drives.tone_burst(t, 150.0, 0), "n_cycles must be"),
     (lambda t: drives.make_drive("square", t, 150.0), "drive must be one of sine, pulse"),
     (lambda t: drives.time_grid(0.0), "duration must be"),

@@ -48,8 +48,10 @@ def refused(capsys, args, fragment):
     (["steady", "--zeta", "0", "--set", "b_skin=0", "--json"], "ee is undefined"),
     (["steady", "--ratio", "1e-300", "--json"], "undefined"),
     (["simulate", "--zeta", "1e300", "--json"], "not finite in double precision"),
-    (["simulate", "--force", "1e308", "--json"], "not finite in double precision"),
-    (["simulate", "--voltage", "1e308", "--json"], "not finite"),
+    (["simulate", "--force", "1e308", "--json"], "overflow double precision"),
+    (["simulate", "--voltage", "1e308", "--json"], "overflow double precision"),
+    (["simulate", "--force", "1e-320", "--json"], "underflow double precision"),
+    (["burst", "--voltage", "1e-300"], "underflow double precision"),
     (["sweep", "--zeta-range", "1e300", "1e300", "--method", "steady", "--out", "y.csv"],
      "undefined"),
     # tracebacks promised away
@@ -243,7 +245,14 @@ def test_random_parameters_over_decades_close_or_are_refused(scales, drive):
     (["steady", "--zeta", "0", "--set", "b_skin=1e-320", "--json"], "cannot be resolved"),
     (["steady", "--frequency", "1e-10", "--json"], "cannot be resolved"),
     # overflow: a named error, never a null in the JSON
-    (["steady", "--voltage", "1e200", "--json"], "not finite in double precision"),
+    (["steady", "--voltage", "1e200", "--json"], "overflow double precision"),
+    # messages that name the input and what to change
+    (["burst", "--set", "k_skin=1e20"], "cannot be resolved"),
+    (["simulate", "--waveform", "pulse", "--frequency", "3000"], "lower the frequency or dt"),
+    (["jig", "--frequency", "1e7"], "drive at most 10000 Hz"),
+    (["sweep", "--param", "network=draft,jig", "--out", "x.nc"], "give at least one too"),
+    (["steady", "--set", "n_contact=1e20"], "n_contact must be an integer from 1 to"),
+    (["steady", "--zeta", "-1"], "--zeta: zeta must be >= 0"),
     # modes of a model double precision cannot resolve
     (["modes", "--set", "k_skin=1e20"], "actuator's mode of draft (force drive) cannot be "
                                         "resolved"),

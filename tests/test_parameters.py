@@ -65,8 +65,8 @@ def test_replace_unknown_name():
     ("l_e", -1e-5, r"l_e must be > 0 H, got -1e-05"),
     ("bl", 0.0, r"bl must be > 0 N/A, got 0.0"),
     ("b_skin", -1.0, r"b_skin must be >= 0 N s/m, got -1.0"),
-    ("n_contact", 0, r"n_contact must be an integer >= 1, got 0"),
-    ("n_contact", 2.5, r"n_contact must be an integer >= 1, got 2.5"),
+    ("n_contact", 0, r"n_contact must be an integer from 1 to 1,000,000, got 0"),
+    ("n_contact", 2.5, r"n_contact must be an integer from 1 to 1,000,000, got 2.5"),
     ("m1", float("nan"), r"m1 must be finite, got nan"),
     ("k_skin", float("inf"), r"k_skin must be finite, got inf"),
     ("zeta", "0.1", r"zeta must be a real number, got '0.1'"),
@@ -105,7 +105,7 @@ def test_batch_derives_like_single_sets():
 
 @pytest.mark.parametrize("arrays, match", [
     ({"zeta": [0.1, -0.1]}, r"zeta must be >= 0, got -0.1"),
-    ({"n_contact": [1, 2.5]}, r"n_contact must be an integer >= 1, got 2.5"),
+    ({"n_contact": [1, 2.5]}, r"n_contact must be an integer from 1 to 1,000,000, got 2.5"),
     ({"mass": [1.0]}, r"unknown parameter 'mass'"),
     ({"zeta": [0.1, 0.2], "m2": [0.1, 0.2, 0.3]}, r"do not broadcast"),
     ({"m1": [np.nan]}, r"m1 must be finite"),

@@ -158,15 +158,32 @@ def add_drive(parser, default):
     parser.set_defaults(drive_default=default)
 
 
+#: The drive amplitudes double precision can square: powers scale with the
+#: amplitude squared. [N, A or V]
+AMPLITUDE_RANGE = (1e-150, 1e150)
+
+
 def drive_of(args, setup=None):
     """The drive chosen on the command line: (name, amplitude).
 
     Without a drive option: the command's default for a shipped network, and
     a network file's own drive (a voltage with a coil) at amplitude 1.
+
+    Raises
+    ------
+    UsageError
+        For an amplitude whose square over- or underflows double precision.
     """
     for name in DRIVE_UNITS:
         value = getattr(args, name, None)
         if value is not None:
+            low, high = AMPLITUDE_RANGE
+            if not low <= value <= high:
+                raise UsageError(f"--{name} {value:g} {DRIVE_UNITS[name]}: its powers (the "
+                                 f"amplitude squared) {'under' if value < low else 'over'}flow "
+                                 f"double precision; the model is linear: compute at 1 "
+                                 f"{DRIVE_UNITS[name]} and scale powers by the amplitude "
+                                 f"squared, displacements by the amplitude")
             return name, value
     if setup is not None and setup.builder.source != "shipped":
         return setup.builder.default_drive, 1.0
