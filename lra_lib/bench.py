@@ -20,7 +20,37 @@ from .drives import make_drive, time_grid
 from .parameters import LRAParameters
 from .sweep import draft_study
 
-__all__ = ["run_bench", "run_sweep_bench", "run_startup_bench", "large_grid"]
+__all__ = ["run_bench", "run_sweep_bench", "run_startup_bench", "large_grid", "busy"]
+
+
+class busy:
+    """``n`` CPU-bound processes running beside a benchmark, as on a busy machine.
+
+    A context manager: the processes start on entry and are stopped on exit
+    (each spins in a loop; nothing else).
+    """
+
+    def __init__(self, n: int = 0):
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+            raise ValueError(f"the number of busy processes must be an integer >= 0, got {n!r}")
+        self.n, self.procs = n, []
+
+    def __enter__(self):
+        import subprocess
+        import sys
+
+        self.procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
+                      for _ in range(self.n)]
+        if self.n:
+            time.sleep(1.0)                      # let them take their cores
+        return self
+
+    def __exit__(self, *exc):
+        for p in self.procs:
+            p.kill()
+        for p in self.procs:
+            p.wait()
+        return False
 
 
 def _seed_study(params, npar, cycles, drive, experiment, progress):

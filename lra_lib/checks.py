@@ -32,7 +32,8 @@ import warnings
 
 import numpy as np
 
-__all__ = ["AccuracyWarning", "MemoryLimitError", "ResultTooLargeError", "MIN_SAMPLES_PER_PERIOD", "GOOD_SAMPLES_PER_PERIOD",
+__all__ = ["AccuracyWarning", "MemoryLimitError", "ResultTooLargeError", "free_cores",
+           "single_threaded_blas", "MIN_SAMPLES_PER_PERIOD", "GOOD_SAMPLES_PER_PERIOD",
            "DEFAULT_MEMORY_LIMIT", "CLOSURE_TOLERANCE", "CLOSURE_LIMIT", "check_sampling",
            "check_nyquist", "check_memory", "check_contractive", "check_closure",
            "check_finite", "format_bytes", "show"]
@@ -67,6 +68,31 @@ class ResultTooLargeError(MemoryLimitError):
     def __init__(self, message, nbytes=None):
         super().__init__(message)
         self.nbytes = nbytes
+
+
+def free_cores() -> int:
+    """The cores not busy with other work now: the cores this process may use, less
+    the 1-minute load average beyond its own (at least 1)."""
+    import os
+
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cores = os.cpu_count() or 1
+    try:
+        others = os.getloadavg()[0] - 1.0         # this process is one of the runnable
+    except (AttributeError, OSError):
+        others = 0.0
+    return max(1, min(cores, int(round(cores - max(0.0, others)))))
+
+
+def single_threaded_blas():
+    """A context in which BLAS and OpenMP use one thread: for work that runs in
+    threads of its own (a sweep's blocks, a batch of events), so that the
+    libraries' threads do not oversubscribe the cores."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1)
 
 
 def _warn(message):

@@ -12,7 +12,6 @@ the actuator's stroke limit.
 from __future__ import annotations
 
 import concurrent.futures
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +19,7 @@ import scipy.fft
 import scipy.linalg
 import scipy.signal
 
-from .checks import check_sampling, show
+from .checks import check_sampling, free_cores, show, single_threaded_blas
 from .ledger import energy_ledger
 from .metrics import exceeds_stroke_limit, peak
 from .model import check_resolved
@@ -533,8 +532,10 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                             phases + [(0.0, 0.0, True, n_ring / spp)], end_periods, names,
                             record)
 
-    # numpy's and scipy's kernels release the GIL: one thread per core
-    with concurrent.futures.ThreadPoolExecutor(min(len(groups), os.cpu_count() or 1)) as pool:
+    # numpy's and scipy's kernels release the GIL: a thread per free core, each
+    # with single-threaded BLAS
+    with single_threaded_blas(), concurrent.futures.ThreadPoolExecutor(
+            min(len(groups), free_cores())) as pool:
         results = list(pool.map(run, groups))
     where = np.concatenate(groups)
     merged = {}

@@ -56,7 +56,8 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from .checks import DEFAULT_MEMORY_LIMIT, AccuracyWarning, ResultTooLargeError, check_memory
+from .checks import (DEFAULT_MEMORY_LIMIT, AccuracyWarning, ResultTooLargeError, check_memory,
+                     free_cores, single_threaded_blas)
 from .evaluators import METHODS as SWEEP_METHODS
 from .networks import NETWORKS, resolve
 from .parameters import LRAParameters
@@ -330,10 +331,13 @@ def _client(scheduler):
 def _compute(arr, name, n_blocks, scheduler, workers, progress):
     """The array's values, computed locally (threads) or on a distributed cluster."""
     if scheduler is None:
-        if progress is None:
-            return arr.compute(scheduler="threads", num_workers=workers, optimize_graph=False)
-        with progress_callback(n_blocks, progress, prefix=name):
-            return arr.compute(scheduler="threads", num_workers=workers, optimize_graph=False)
+        with single_threaded_blas():
+            if progress is None:
+                return arr.compute(scheduler="threads", num_workers=workers,
+                                   optimize_graph=False)
+            with progress_callback(n_blocks, progress, prefix=name):
+                return arr.compute(scheduler="threads", num_workers=workers,
+                                   optimize_graph=False)
     import distributed
 
     client, owned = _client(scheduler)
@@ -567,7 +571,7 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
 
     # memory: the result (when computed), and the blocks in flight; the blocks
     # share the limit with what this process already holds
-    workers = workers or os.cpu_count() or 1
+    workers = workers or free_cores()
     limit = DEFAULT_MEMORY_LIMIT if memory_limit is None else float(memory_limit)
     block_limit = max(limit / 4, limit - _resident_bytes())
     if compute:

@@ -230,3 +230,11 @@ def test_the_command_starts_fast_and_says_so(capsys):
     out = run_json(capsys, "bench", "--startup")
     assert {"baseline_s", "help_s", "steady_help_s", "help_ratio"} <= set(out)
     assert out["help_s"] > 0 and out["runs"] == 7
+
+
+def test_bench_beside_busy_processes(capsys):
+    out = run_json(capsys, "bench", "--npar", "2", "--cycles", "20", "--steady-grid", "20",
+                   "--load", "1")
+    assert out["busy_processes"] == 1 and out["library_max_relative_residual"] < 1e-9
+    assert main(["bench", "--load", "-1"]) == 2
+    assert "--load must be >= 0" in capsys.readouterr().err

@@ -212,3 +212,23 @@ def test_a_long_set_has_a_short_folder():
     assert len(name) <= 80 and name.startswith("set-m2=0.2")
     assert name != _output_folder(["m2=0.2" + "0" * 259 + "1"])      # told apart
     assert _output_folder(["n_contact=2", "m2=0.18"]) == "set-n_contact=2_m2=0.18"
+
+
+def test_the_stamp_counts_only_changes_to_tracked_files(tmp_path):
+    # a clean clone with a log beside it is not "with uncommitted changes"
+    import importlib.util
+    import subprocess
+
+    spec = importlib.util.spec_from_file_location("stamp", nbref.ROOT / "book" / "_ext" /
+                                                  "stamp.py")
+    stamp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(stamp)
+    git = ["git", "-c", "user.email=a@b", "-c", "user.name=n"]
+    subprocess.run(git + ["init", "-q", str(tmp_path)], check=True)
+    (tmp_path / "page.md").write_text("a")
+    subprocess.run(git + ["-C", str(tmp_path), "add", "."], check=True)
+    subprocess.run(git + ["-C", str(tmp_path), "commit", "-qm", "x"], check=True)
+    (tmp_path / "build.log").write_text("untracked")
+    assert "uncommitted" not in stamp._stamp(tmp_path)
+    (tmp_path / "page.md").write_text("b")
+    assert "with uncommitted changes" in stamp._stamp(tmp_path)

@@ -28,7 +28,9 @@ def _stamp(root):
     import lra_lib
 
     commit = _git(root, "rev-parse", "--short", "HEAD") or "unknown"
-    dirty = " with uncommitted changes" if _git(root, "status", "--porcelain") else ""
+    # only changes to tracked files: a log or a build written beside them is not a change
+    dirty = (" with uncommitted changes"
+             if _git(root, "status", "--porcelain", "--untracked-files=no") else "")
     overrides = os.environ.get("LRA_SET", "").strip()
     params = f"parameters LRA_SET = {overrides}" if overrides else "the draft's Table 1"
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")

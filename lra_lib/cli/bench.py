@@ -24,6 +24,9 @@ def add(sub):
                         "resident memory measured), and batched haptic events per second")
     p.add_argument("--large-points", type=positive, default=1e8,
                    help="points of the large grid of --sweeps (default 1e8)")
+    p.add_argument("--load", type=int, default=0, metavar="N",
+                   help="run N CPU-bound processes beside the benchmark, as on a busy "
+                        "machine (default 0)")
     p.add_argument("--startup", action="store_true",
                    help="time only how fast the command starts: 'lra --help' and "
                         "'lra steady --help' against importing NumPy and SciPy (medians "
@@ -32,13 +35,20 @@ def add(sub):
 
 
 def run(args, setup):
-    from ..bench import run_bench, run_startup_bench, run_sweep_bench
+    from ..bench import busy, run_bench, run_startup_bench, run_sweep_bench
+    from .common import UsageError
 
-    if args.startup:
-        return run_startup_bench(progress=say)
-    out = run_bench(setup.params, args.npar, args.cycles, args.experiment,
-                    steady_grid=args.steady_grid, progress=say)
-    if args.sweeps:
-        out["sweeps"] = run_sweep_bench(setup.params, large_points=int(args.large_points),
-                                        progress=say)
+    if args.load < 0:
+        raise UsageError(f"--load must be >= 0 processes, got {args.load}")
+    with busy(args.load):
+        if args.startup:
+            out = run_startup_bench(progress=say)
+        else:
+            out = run_bench(setup.params, args.npar, args.cycles, args.experiment,
+                            steady_grid=args.steady_grid, progress=say)
+            if args.sweeps:
+                out["sweeps"] = run_sweep_bench(setup.params,
+                                                large_points=int(args.large_points),
+                                                progress=say)
+    out["busy_processes"] = args.load
     return out
