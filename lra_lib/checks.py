@@ -28,6 +28,7 @@ its JSON under ``warnings``.
 from __future__ import annotations
 
 import math
+import time
 import warnings
 
 import numpy as np
@@ -70,20 +71,47 @@ class ResultTooLargeError(MemoryLimitError):
         self.nbytes = nbytes
 
 
-def free_cores() -> int:
-    """The cores not busy with other work now: the cores this process may use, less
-    the 1-minute load average beyond its own (at least 1)."""
+def free_cores(window: float = 0.05) -> int:
+    """The cores not busy with other work now (at least 1).
+
+    Measured, not guessed: over ``window`` seconds, the machine's busy CPU
+    time (``/proc/stat``) less this process's own, in cores, taken from the
+    cores this process may use. Neither the load average (which counts for a
+    minute the work that has just ended) nor the runnable count (which counts
+    BLAS threads spinning after a product) says it. Where ``/proc/stat`` is
+    not there, every core counts as free.
+    """
     import os
 
     try:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):
         cores = os.cpu_count() or 1
+    now = time.monotonic()
+    if _FREE["until"] > now:
+        return _FREE["cores"]
+
+    def busy():
+        with open("/proc/stat") as fh:
+            fields = [float(v) for v in fh.readline().split()[1:]]
+        idle = fields[3] + (fields[4] if len(fields) > 4 else 0.0)
+        return sum(fields[:8]) - idle
+
     try:
-        others = os.getloadavg()[0] - 1.0         # this process is one of the runnable
-    except (AttributeError, OSError):
+        ticks = os.sysconf("SC_CLK_TCK")
+        t0, b0, own0 = time.monotonic(), busy(), sum(os.times()[:2])
+        time.sleep(window)
+        t1, b1, own1 = time.monotonic(), busy(), sum(os.times()[:2])
+        others = max(0.0, (b1 - b0) / ticks - (own1 - own0)) / (t1 - t0)
+    except (OSError, ValueError, IndexError, AttributeError, ZeroDivisionError):
         others = 0.0
-    return max(1, min(cores, int(round(cores - max(0.0, others)))))
+    free = max(1, min(cores, int(round(cores - others))))
+    _FREE.update(until=now + 1.0, cores=free)
+    return free
+
+
+#: free_cores's last answer, kept for a second (a sweep asks once per call).
+_FREE = {"until": 0.0, "cores": 1}
 
 
 def single_threaded_blas():

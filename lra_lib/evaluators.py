@@ -15,6 +15,9 @@ costs in memory. Two ship:
     A simulation from rest and the energy ledger of its final window
     (:mod:`lra_lib.ledger`), by the exact integrals or the draft's trapezoid
     sums: energies ``<flow>_energy`` [J], amplitudes, peaks, the draft's leak.
+:class:`EventEvaluator`
+    A haptic event from rest (:func:`lra_lib.haptics.haptic_events`): its
+    energy, the skin's peaks, the envelope's rise and decay.
 
 :func:`evaluator` resolves the sweep's ``method`` string to one, once.
 """
@@ -34,7 +37,8 @@ from .moments import window_moments
 from .simulate import discretize
 from .steady import steady_state
 
-__all__ = ["Variable", "SteadyEvaluator", "LedgerEvaluator", "evaluator", "METHODS"]
+__all__ = ["Variable", "SteadyEvaluator", "LedgerEvaluator", "EventEvaluator", "evaluator",
+           "METHODS"]
 
 #: The sweep's methods: the steady state, or a ledger of a simulation.
 METHODS = LEDGER_METHODS + ("steady",)
@@ -257,6 +261,91 @@ class LedgerEvaluator:
         if self.t is not None:
             out["window_duration"] = float((len(self.t) - 1 - self.start) * self.dt)
         return out
+
+
+@dataclass(frozen=True)
+class EventEvaluator:
+    """A haptic event from rest at every point (:func:`lra_lib.haptics.haptic_events`).
+
+    A burst of ``n_cycles`` at the point's drive frequency, then
+    ``brake_cycles`` in antiphase, measured to rest: its energy and the skin's
+    peak motion, envelope, rise and decay.
+
+    Attributes
+    ----------
+    n_cycles, brake_cycles : float
+        Cycles of drive and of braking. [-]
+    samples_per_period : int
+        Samples of the recorded motion per period. [-]
+    """
+
+    n_cycles: float = 4.0
+    brake_cycles: float = 0.0
+    samples_per_period: int = 32
+
+    #: The sweep's ``method`` attribute.
+    method = "event"
+
+    def variables(self, system) -> dict:
+        return {
+            "input_energy": Variable("energy from the sources over the event", "J", 2),
+            "peak_envelope": Variable("peak of the skin's vibration envelope", "m", 1),
+            "peak_skin_displacement": Variable("peak skin displacement", "m", 1),
+            "peak_skin_velocity": Variable("peak skin velocity", "m/s", 1),
+            "peak_stroke": Variable("peak stroke |x_moving - x_housing|", "m", 1),
+            "rise_time": Variable("envelope's rise from 10 % to 90 % of its peak", "s", 0),
+            "decay_time": Variable("from the drive's end to the envelope's last 10 %", "s", 0),
+            "exceeds_stroke_limit": STROKE_FLAG,
+        }
+
+    def prepare(self, base_frequency: float) -> "EventEvaluator":
+        return self
+
+    def evaluate(self, system, frequency) -> dict:
+        from .haptics import haptic_events
+
+        shape = np.broadcast_shapes(system.batch_shape, np.shape(frequency))
+        if system.batch_shape != shape:
+            system = _broadcast_system(system, shape)
+        events = haptic_events(system, np.broadcast_to(frequency, shape), self.n_cycles,
+                               self.brake_cycles, 1.0, self.samples_per_period)
+        return {name: getattr(events, name) for name in self.variables(system)
+                if name != "exceeds_stroke_limit"}
+
+    def bytes_per_point(self, system, n_variables: int) -> float:
+        """An event's samples (drive, brake and ring-down: a few hundred periods)
+        and its matrices. [B]"""
+        return 8.0 * (400 * self.samples_per_period + 60 * (system.n_states + 2) ** 2)
+
+    def chunks(self, shape, limit, workers, n_variables, system, chunk_points=None):
+        per_point = self.bytes_per_point(system, n_variables)
+        per_chunk = int(max(1, min(chunk_points or 4096, limit / (2 * workers * per_point))))
+        return _chunks(shape, per_chunk)
+
+    def pieces(self, part, shape):
+        return [(slice(None), part)]
+
+    def attrs(self) -> dict:
+        return {"method": self.method, "waveform": "burst", "n_cycles": float(self.n_cycles),
+                "brake_cycles": float(self.brake_cycles),
+                "samples_per_period": int(self.samples_per_period)}
+
+
+def _broadcast_system(system, shape):
+    """The system with every value broadcast to ``shape`` (a batch of that shape)."""
+    from .system import Terms
+
+    def wide(t):
+        return Terms(t.shape, tuple((i, j, np.broadcast_to(v, shape)) for i, j, v in t.entries))
+
+    import dataclasses
+    return dataclasses.replace(
+        system, a_terms=wide(system.a_terms), b_terms=wide(system.b_terms),
+        flows={k: wide(t) for k, t in system.flows.items()},
+        stores={k: wide(t) for k, t in system.stores.items()},
+        signals={k: wide(t) for k, t in system.signals.items()},
+        roles=dataclasses.replace(system.roles, stroke_limit=np.broadcast_to(
+            system.roles.stroke_limit, shape)))
 
 
 def _replace(obj, **changes):

@@ -192,13 +192,22 @@ def save_dataset(ds, path, progress=None, memory_limit: float | None = None) -> 
                 out[name] = out[name].astype("int8")
                 out[name].attrs["flag"] = "boolean (1 = true)"
         check_space(path, 1.1 * sum(8.0 * v.size for v in out.variables.values()) + 65536)
+        def to_netcdf(tmp):
+            try:
+                out.to_netcdf(tmp, engine="h5netcdf")
+            except (ValueError, MemoryError, KeyboardInterrupt):
+                raise
+            except Exception as exc:      # h5py's errors of a failed write (a full disk)
+                reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                raise OSError(f"writing {path} failed ({type(exc).__name__}: {reason})") \
+                    from None
+
         if blocks and progress is not None:
             def write(tmp):
                 with progress_callback(blocks, progress):
-                    out.to_netcdf(tmp, engine="h5netcdf")
+                    to_netcdf(tmp)
         else:
-            def write(tmp):
-                out.to_netcdf(tmp, engine="h5netcdf")
+            write = to_netcdf
         atomic_write(path, write)
         return path
     names = {}

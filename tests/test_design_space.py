@@ -390,3 +390,36 @@ def test_a_silent_service_is_refused_in_bounded_time(monkeypatch):
         with pytest.raises(ValueError, match="nothing answered within 1 s"):
             sweep({"zeta": [0.1]}, scheduler=f"tcp://127.0.0.1:{server.getsockname()[1]}")
         assert time.monotonic() - t0 < 10
+
+
+def test_a_sweep_of_events_is_the_engine_point_by_point():
+    from lra_lib.evaluators import EventEvaluator
+    from lra_lib.haptics import haptic_events
+
+    ds = sweep({"zeta": [0.01, 0.05], "ratio": [0.98, 1.02]}, drive="voltage",
+               amplitude=2.0, evaluator=EventEvaluator(n_cycles=3, brake_cycles=1))
+    assert ds.attrs["method"] == "event" and ds["input_energy"].attrs["units"] == "J"
+    for z in (0.01, 0.05):
+        for r in (0.98, 1.02):
+            system = networks.draft(LRAParameters(zeta=z), "voltage").system()
+            one = haptic_events(system, 150.0 * r, 3, 1, 2.0)
+            point = ds.sel(zeta=z, ratio=r)
+            assert float(point["input_energy"]) == pytest.approx(float(one.input_energy),
+                                                                 rel=1e-12)
+            assert float(point["peak_envelope"]) == pytest.approx(float(one.peak_envelope),
+                                                                  rel=1e-12)
+            assert bool(point["exceeds_stroke_limit"]) == bool(one.exceeds_stroke_limit)
+
+
+def test_every_evaluator_returns_what_it_declares():
+    from lra_lib.evaluators import EventEvaluator, LedgerEvaluator, SteadyEvaluator
+
+    for name in networks.NETWORKS:
+        system = networks.build(name, LRAParameters(), "voltage").system()
+        evaluators = [SteadyEvaluator(), LedgerEvaluator(cycles=20).prepare(150.0)]
+        if system.roles.has_skin:
+            evaluators.append(EventEvaluator())
+        for ev in evaluators:
+            values = ev.evaluate(system, np.asarray(151.0))
+            declared = set(ev.variables(system)) - {"exceeds_stroke_limit"}
+            assert set(values) == declared, (name, type(ev).__name__)
