@@ -86,6 +86,9 @@ def _common(system, energy_suffix, energy_unit, energy_text):
     for name in names:                 # in the order metrics.figures gives them
         text, unit = metrics.FIGURES[name]
         out[name] = Variable(text, unit, 0, ratio=True)
+    if system.roles.transducer is not None and "supply" in system.flows:
+        out["efficiency_limit"] = Variable("the most of the supply's power any load can take "
+                                           "(the transducer's limit)", "-", 0)
     return out
 
 
@@ -121,6 +124,9 @@ class SteadyEvaluator:
         out = {f"{k}_power": v for k, v in s.flows.items()}
         out.update({f"{k}_amplitude": s.amplitude(k) for k in _reported_signals(system)})
         out.update(metrics.figures(s, undefined="nan"))
+        if system.roles.transducer is not None and "supply" in system.flows:
+            out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
+                                                      np.shape(s.flows["supply"]))
         out["peak_stroke"] = s.amplitudes["stroke"]
         out["residual"] = s.residual
         lossless = np.logical_and.reduce([np.asarray(s.flows[k]) == 0
@@ -223,6 +229,9 @@ class LedgerEvaluator:
         out = {f"{k}_energy": v for k, v in led.flows.items()}
         out.update({f"{k}_amplitude": led.amplitudes[k] for k in _reported_signals(system)})
         out.update(metrics.figures(led, undefined="nan"))
+        if system.roles.transducer is not None and "supply" in system.flows:
+            out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
+                                                      np.shape(led.flows["supply"]))
         out["peak_stroke"] = led.peaks["stroke"]
         out["stored_change"] = led.stored_change
         out["residual"] = led.residual

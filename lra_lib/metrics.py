@@ -36,7 +36,7 @@ import numpy as np
 __all__ = ["skin_dissipation", "ee", "supply_to_skin_efficiency",
            "supply_to_mechanical_efficiency", "eo_displacement", "eo_velocity", "gain",
            "peak", "exceeds_stroke_limit", "electrical_impedance", "motional_impedance",
-           "supply_per_squared", "figures", "FIGURES"]
+           "supply_per_squared", "efficiency_limit", "figures", "FIGURES"]
 
 #: Every figure :func:`figures` reports: name -> (description, unit).
 FIGURES = {
@@ -136,6 +136,37 @@ def gain(result):
     roles = _skin_roles(result)
     return result.amplitudes[roles.skin_displacement] / result.amplitudes[
         roles.moving_displacement]
+
+
+def efficiency_limit(system):
+    r"""The most of the supply's power any passive load can take from the transducer. [-]
+
+    .. math:: \eta_{max} = \frac{\sqrt{1 + M} - 1}{\sqrt{1 + M} + 1},\qquad
+              M = \frac{Bl^2}{R_e\, b_m}
+
+    with ``b_m`` the mechanical damping across the actuator's motion (the
+    maximum-efficiency theorem of a lossy two-port, ``parameters.md``): no
+    skin, hand or adapter takes the supply-to-skin efficiency above it. It
+    is reached at one load resistance, ``b_L = b_m sqrt(1 + M)``. 1 for an
+    actuator with no mechanical loss.
+
+    Parameters
+    ----------
+    system : LinearSystem, or a result with a ``system``
+
+    Raises
+    ------
+    ValueError
+        For a system without a coil.
+    """
+    system = getattr(system, "system", system)
+    if system.roles.transducer is None:
+        raise ValueError(f"{system.name} has no coil: its efficiency limit is the supply's, "
+                         f"and a force drive has no supply")
+    bl, r_e, b_m = (np.asarray(v, dtype=float) for v in system.roles.transducer)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.sqrt(1 + bl**2 / (r_e * b_m))
+        return np.where(b_m > 0, (root - 1) / (root + 1), 1.0)[()]
 
 
 def supply_per_squared(result, signal: str):

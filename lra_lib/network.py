@@ -636,9 +636,13 @@ class Network:
         resonator = [f"kinetic_{mv}"] + [
             f"potential_{s.name}" for s in self.springs if {s.a, s.b} == {mv, hs}]
         limit = self.actuator.stroke_limit
+        transducer = None
+        if coil is not None:
+            b_m = sum((d.damping for d in self.dampers if {d.a, d.b} == {mv, hs}), 0.0)
+            transducer = (coil.force_constant, coil.resistance, b_m)
         roles = Roles(moving=mv, housing=hs, skin=self.skin, skin_body=self.skin_motion,
                       resonator=tuple(resonator),
-                      stroke_limit=np.inf if limit is None else limit)
+                      stroke_limit=np.inf if limit is None else limit, transducer=transducer)
         drive = {"force": "force drive", "current": "current drive",
                  "voltage": "voltage drive"}[self.drive]
         return LinearSystem(

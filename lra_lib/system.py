@@ -64,6 +64,11 @@ class Roles:
     stroke_limit : float or ndarray
         The largest stroke the actuator allows, ``inf`` where it states
         none: the one place a stroke is flagged (:meth:`exceeds_stroke`). [m]
+    transducer : tuple or None
+        ``(Bl, R_e, b_m)`` of a coil-driven actuator: its force constant
+        [N/A], coil resistance [ohm] and the mechanical damping across its
+        motion [N s/m] (what bounds its efficiency,
+        :func:`lra_lib.metrics.efficiency_limit`); None without a coil.
     """
 
     moving: str
@@ -72,6 +77,7 @@ class Roles:
     skin_body: str | None = None
     resonator: tuple = ()
     stroke_limit: object = np.inf
+    transducer: tuple | None = None
 
     @staticmethod
     def displacement(body: str) -> str:
@@ -124,10 +130,12 @@ class Roles:
 
     def select(self, index, batch_shape: tuple) -> "Roles":
         """The same roles for the batch elements ``index``."""
-        limit = self.stroke_limit
-        if np.ndim(limit):
-            limit = np.broadcast_to(limit, batch_shape)[index]
-        return dataclasses.replace(self, stroke_limit=limit)
+        def pick(v):
+            return np.broadcast_to(v, batch_shape)[index] if np.ndim(v) else v
+
+        transducer = None if self.transducer is None else tuple(pick(v) for v in self.transducer)
+        return dataclasses.replace(self, stroke_limit=pick(self.stroke_limit),
+                                   transducer=transducer)
 
     # the dict these roles replaced, read by name: kept for scripts that use it
     _LEGACY = {"skin": "skin", "resonator": "resonator", "moving": "moving",

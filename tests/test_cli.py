@@ -238,3 +238,26 @@ def test_bench_beside_busy_processes(capsys):
     assert out["busy_processes"] == 1 and out["library_max_relative_residual"] < 1e-9
     assert main(["bench", "--load", "-1"]) == 2
     assert "--load must be >= 0" in capsys.readouterr().err
+
+
+def test_a_stroke_beyond_the_limit_is_a_named_warning(capsys):
+    # the draft's 1 N at f_n swings the LRA's mass far beyond its 0.5 mm
+    code = main(["steady", "--json"])
+    out, err = capsys.readouterr()
+    result = json.loads(out)
+    assert code == 0 and result["exceeds_stroke_limit"] is True
+    note = result["warnings"][0]
+    assert "7.59 mm" in note and "0.5 mm" in note and note in err
+    # within the limit: no warning
+    out = run_json(capsys, "steady", "--force", "0.05")
+    assert out["exceeds_stroke_limit"] is False and out["warnings"] == []
+
+
+def test_every_voltage_steady_result_reports_the_efficiency_limit(capsys):
+    for network in networks.NETWORKS:
+        out = run_json(capsys, "steady", "--network", network, "--voltage", "0.1")
+        assert out["efficiency_limit"] == pytest.approx(
+            float(metrics.efficiency_limit(networks.build(network, None, "voltage").system())))
+        if "supply_to_skin_efficiency" in out:
+            assert out["supply_to_skin_efficiency"] < out["efficiency_limit"]
+    assert "efficiency_limit" not in run_json(capsys, "steady", "--force", "0.05")

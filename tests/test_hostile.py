@@ -275,12 +275,13 @@ def test_the_stiff_skin_is_right_where_it_is_accepted(capsys):
     # clamped limit; at 1e14 a warning says how far the balance closes
     values = []
     for k in ("1e6", "1e8", "1e10"):
-        assert main(["steady", "--set", f"k_skin={k}", "--json"]) == 0
+        # 0.05 N: within the stroke limit, so that no warning is expected
+        assert main(["steady", "--set", f"k_skin={k}", "--force", "0.05", "--json"]) == 0
         out, err = capsys.readouterr()
         values.append(json.loads(out)["ee"])
         assert err == ""
     assert values[2] == pytest.approx(values[1], rel=1e-3)
-    assert main(["steady", "--set", "k_skin=1e14", "--json"]) == 0
+    assert main(["steady", "--set", "k_skin=1e14", "--force", "0.05", "--json"]) == 0
     out, err = capsys.readouterr()
     assert "closes only to" in err and json.loads(out)["warnings"]
 

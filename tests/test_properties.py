@@ -11,6 +11,8 @@ layout:
 * every damper dissipates, M is symmetric positive definite, K symmetric;
 * energies scale with the drive squared.
 """
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -154,3 +156,55 @@ def test_block_maps_rows_are_the_recursion():
     for k in range(5):
         x = phi @ x + g0 * u[k] + g1 * u[k + 1]
     np.testing.assert_allclose(maps.toeplitz[5] @ u, x, rtol=1e-13)
+
+
+@SETTINGS
+@given(net=networks_(grounded=True), f=st.floats(20.0, 400.0),
+       b_m=st.floats(1e-3, 2.0), skin=st.data())
+def test_no_load_takes_more_than_the_transducers_limit(net, f, b_m, skin):
+    # any passive network behind the actuator: the share of the supply's power
+    # that any one damper (a skin) dissipates is at most eta_max of Bl, R_e and
+    # the damping across the actuator's motion
+    from lra_lib import metrics
+
+    act = net.actuator
+    net = net.extended(Damper("actuator_loss", act.moving, act.housing, b_m),
+                       drive="voltage")
+    loads = [d.name for d in net.dampers if d.name != "actuator_loss"
+             and {d.a, d.b} != {act.moving, act.housing}]
+    if not loads:
+        return
+    load = skin.draw(st.sampled_from(loads))
+    system = dataclasses.replace(net, skin=(load,)).system()
+    try:
+        s = steady_state(system, f)
+    except ValueError:                      # a point double precision cannot resolve
+        return
+    eta = float(metrics.supply_to_skin_efficiency(s))
+    assert eta <= float(metrics.efficiency_limit(system)) * (1 + 1e-9) + 1e-15
+
+
+def test_the_transducers_limit_is_reached_at_its_load():
+    # the actuator's moving mass on its spring in a housing held (nearly) still,
+    # a load damper b_L on the moving mass: at resonance the load takes
+    # eta_max exactly at b_L = b_m sqrt(1 + M), and less at any other b_L
+    from lra_lib import metrics
+
+    bl, r_e, b_m, m, k = 1.0, 8.0, 0.0942, 0.005, 4441.3
+    f0 = np.sqrt(k / m) / (2 * np.pi)
+
+    def eta(b_load):
+        net = Network("bench", (Body("lra", m), Body("frame", 1e6)), Actuator("lra", "frame"),
+                      (Spring("k", "lra", "frame", k), Spring("mount", "frame", None, 1e12)),
+                      (Damper("b_m", "lra", "frame", b_m), Damper("load", "lra", None, b_load)),
+                      coil=Coil(r_e, 1e-9, bl), drive="voltage", skin=("load",),
+                      skin_motion="lra")
+        system = net.system()
+        return float(metrics.supply_to_skin_efficiency(steady_state(system, f0))), system
+
+    m_fig = bl**2 / (r_e * b_m)
+    best, system = eta(b_m * np.sqrt(1 + m_fig))
+    limit = float(metrics.efficiency_limit(system))
+    assert best == pytest.approx(limit, rel=1e-4)
+    for factor in (0.3, 0.7, 1.4, 3.0):
+        assert eta(factor * b_m * np.sqrt(1 + m_fig))[0] < best

@@ -6,7 +6,7 @@ import math
 import warnings
 
 from .common import (UsageError, add_common, add_drive, add_frequency, drive_of, finite,
-                     frequency_of, positive, stroke_limit_json)
+                     frequency_of, positive, stroke_limit_json, warn_stroke)
 
 HELP = "one haptic event from rest: energy, peak skin motion, timing"
 #: The events and the detection thresholds (:data:`lra_lib.haptics.EVENT_KINDS`,
@@ -52,6 +52,7 @@ def run(args, setup):
            "amplitude_unit": system.input_unit, "frequency_hz": f, "kind": args.kind,
            "stroke_limit_m": stroke_limit_json(system)}
     out.update({suffixed(k, units.get(k, "J")): v for k, v in e.as_dict().items()})
+    warn_stroke(system, e.peak_stroke, "the event's peak stroke")
     threshold = float(threshold_displacement(f, args.threshold))
     out["threshold_condition"] = describe(args.threshold)
     if math.isfinite(threshold):

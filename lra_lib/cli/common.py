@@ -355,6 +355,28 @@ def setup_of(args, network=None) -> Setup:
     return setup
 
 
+def warn_stroke(system, stroke, what: str) -> bool:
+    """Warn where a result needs more stroke than the actuator has; returns the flag.
+
+    The linear model's ratios do not depend on the drive's amplitude; its
+    absolute figures (powers, energies, displacements) do: the warning says by
+    how much the drive would have to shrink.
+    """
+    import warnings
+
+    from ..checks import AccuracyWarning
+
+    exceeds = bool(system.roles.exceeds_stroke(stroke))
+    if exceeds:
+        limit = float(system.roles.stroke_limit)
+        stroke = float(stroke)
+        warnings.warn(f"{what} is {1e3 * stroke:.3g} mm, beyond the actuator's stroke limit "
+                      f"of {1e3 * limit:.3g} mm: the ratios hold, but the absolute figures "
+                      f"need a drive {stroke / limit:.3g} times smaller (the model is linear)",
+                      AccuracyWarning)
+    return exceeds
+
+
 def stroke_limit_json(system):
     """The actuator's stroke limit for a result, None where it states none. [m]"""
     limit = float(system.roles.stroke_limit)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .common import (add_common, add_drive, add_frequency, drive_of, fraction, frequency_of,
-                     positive, stroke_limit_json)
+                     positive, stroke_limit_json, warn_stroke)
 
 HELP = "simulate and take the energy ledger"
 #: The drive waveforms and the ledger's methods (:data:`lra_lib.drives.DRIVES`,
@@ -54,5 +54,6 @@ def run(args, setup):
     out.update({suffixed(f"{k}_amplitude", units[k]): v for k, v in led.amplitudes.items()})
     out.update({suffixed(f"{k}_peak", units[k]): v for k, v in led.peaks.items()})
     out.update(stroke_limit_m=stroke_limit_json(system),
-               exceeds_stroke_limit=bool(system.roles.exceeds_stroke(led.peaks["stroke"])))
+               exceeds_stroke_limit=warn_stroke(system, led.peaks["stroke"],
+                                                "the peak stroke in the window"))
     return out

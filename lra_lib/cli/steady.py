@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .common import (add_common, add_drive, add_frequency, drive_of, frequency_of,
-                     stroke_limit_json)
+                     stroke_limit_json, warn_stroke)
 
 HELP = "periodic steady state under a sine"
 
@@ -26,6 +26,8 @@ def report(s, system) -> dict:
     out.update({suffixed(f"{k}_amplitude", units[k]): v for k, v in s.amplitudes.items()})
     out.update({f"{k}_phase_rad": s.phase(k) for k in system.signals})
     out.update({suffixed(k, metrics.FIGURES[k][1]): v for k, v in metrics.figures(s).items()})
+    if "supply" in s.flows:
+        out["efficiency_limit"] = metrics.efficiency_limit(system)
     out["residual_power_w"] = s.residual
     return out
 
@@ -42,5 +44,6 @@ def run(args, setup):
            "amplitude_unit": system.input_unit, "frequency_hz": f}
     out.update(report(s, system))
     out.update(stroke_limit_m=stroke_limit_json(system),
-               exceeds_stroke_limit=bool(system.roles.exceeds_stroke(s.amplitudes["stroke"])))
+               exceeds_stroke_limit=warn_stroke(system, s.amplitudes["stroke"],
+                                                "the steady stroke amplitude"))
     return out
