@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["atomic_write", "atomic_write_all", "check_space", "check_writable", "UNIT_SUFFIXES", "suffixed", "save_dataset",
-           "load_dataset", "DATASET_FORMATS"]
+__all__ = ["atomic_write", "atomic_write_all", "check_space", "check_writable", "UNIT_SUFFIXES",
+           "suffixed", "save_dataset", "load_dataset", "DATASET_FORMATS"]
 
 #: Unit -> suffix of a name at the edge (CSV, JSON): ``source_power`` [W] ->
 #: ``source_power_w``.

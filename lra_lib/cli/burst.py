@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 import warnings
 
-from .common import (UsageError, add_common, add_drive, add_frequency, drive_of, finite,
-                     frequency_of, positive, stroke_limit_json, warn_stroke)
+from .common import (UsageError, add_common, add_drive, add_frequency, driven, finite,
+                     positive, stroke_limit_json, warn_stroke)
 
 HELP = "one haptic event from rest: energy, peak skin motion, timing"
 #: The events and the detection thresholds (:data:`lra_lib.haptics.EVENT_KINDS`,
@@ -38,19 +38,15 @@ def run(args, setup):
     from ..io import suffixed
     from ..perception import THRESHOLD_RANGE_HZ, describe, threshold_displacement
 
-    drive, amplitude = drive_of(args, setup)
-    net = setup.network(drive)
-    system = net.system()
-    f = frequency_of(args, setup)
+    model = driven(args, setup)
+    system, f, amplitude = model.system, model.frequency, model.amplitude
     if args.brake < 0:
         raise UsageError(f"--brake must be >= 0 cycles, got {args.brake:g}")
     e = haptic_event(system, f, args.kind, args.cycles, args.brake, amplitude, args.dt)
     units = {"input_energy": "J", "peak_skin_displacement": "m", "peak_skin_velocity": "m/s",
              "peak_envelope": "m", "peak_stroke": "m", "exceeds_stroke_limit": "-",
              "rise_time": "s", "decay_time": "s", "drive_end": "s"}
-    out = {"network": net.name, "drive": system.input, "amplitude": amplitude,
-           "amplitude_unit": system.input_unit, "frequency_hz": f, "kind": args.kind,
-           "stroke_limit_m": stroke_limit_json(system)}
+    out = {**model.header(), "kind": args.kind, "stroke_limit_m": stroke_limit_json(system)}
     out.update({suffixed(k, units.get(k, "J")): v for k, v in e.as_dict().items()})
     warn_stroke(system, e.peak_stroke, "the event's peak stroke")
     threshold = float(threshold_displacement(f, args.threshold))

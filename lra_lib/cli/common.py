@@ -17,8 +17,9 @@ from dataclasses import dataclass, field
 from ..parameters import LRAParameters, parse_number
 
 __all__ = ["Parser", "Setup", "UsageError", "ACTUATOR_NAMES", "add_common", "add_drive",
-           "add_frequency", "drive_of", "frequency_of", "setup_of", "finite", "positive",
-           "count", "fraction", "memory_bytes", "Progress", "say"]
+           "add_frequency", "drive_of", "frequency_of", "driven", "Driven", "setup_of",
+           "finite", "positive", "count", "fraction", "memory_bytes", "Progress", "say",
+           "stroke_limit_json", "warn_stroke", "deprecated_options"]
 
 #: The actuator presets, by name (:data:`lra_lib.actuators.ACTUATORS`; a test
 #: keeps the two equal, so that the parser need not import the identification).
@@ -199,6 +200,29 @@ def add_frequency(parser):
     group.add_argument("--at-mode", action="store_true",
                        help="drive at the LRA's mode in the coupled system (of the network "
                             "with its force drive), as the book's numbers are")
+
+
+@dataclass(frozen=True)
+class Driven:
+    """A command's model under its drive: the network, its system, the drive."""
+
+    network: object
+    system: object
+    amplitude: float
+    frequency: float
+
+    def header(self) -> dict:
+        """The first keys of a driven result: network, drive, amplitude, frequency."""
+        return {"network": self.network.name, "drive": self.system.input,
+                "amplitude": self.amplitude, "amplitude_unit": self.system.input_unit,
+                "frequency_hz": self.frequency}
+
+
+def driven(args, setup) -> Driven:
+    """The network with the command line's drive, and the drive's frequency."""
+    drive, amplitude = drive_of(args, setup)
+    net = setup.network(drive)
+    return Driven(net, net.system(), amplitude, frequency_of(args, setup))
 
 
 def frequency_of(args, setup) -> float:

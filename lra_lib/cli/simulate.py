@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .common import (add_common, add_drive, add_frequency, drive_of, fraction, frequency_of,
-                     positive, stroke_limit_json, warn_stroke)
+from .common import (add_common, add_drive, add_frequency, driven, fraction, positive,
+                     stroke_limit_json, warn_stroke)
 
 HELP = "simulate and take the energy ledger"
 #: The drive waveforms and the ledger's methods (:data:`lra_lib.drives.DRIVES`,
@@ -36,17 +36,14 @@ def run(args, setup):
     from ..ledger import energy_ledger
     from ..simulate import simulate
 
-    drive, amplitude = drive_of(args, setup)
-    net = setup.network(drive)
-    system = net.system()
-    f = frequency_of(args, setup)
+    model = driven(args, setup)
+    system, f, amplitude = model.system, model.frequency, model.amplitude
     t = time_grid(args.cycles / float(setup.natural_frequency()), args.dt)
     traj = simulate(system, t, make_drive(args.waveform, t, f, amplitude))
     led = energy_ledger(traj, args.window, args.method)
     units = system.signal_units
-    out = {"network": net.name, "drive": system.input, "amplitude": amplitude,
-           "amplitude_unit": system.input_unit, "waveform": args.waveform,
-           "frequency_hz": f, "method": args.method, "window_s": led.duration}
+    out = {**model.header(), "waveform": args.waveform, "method": args.method,
+           "window_s": led.duration}
     out.update({suffixed(f"{k}_energy", "J"): v for k, v in led.flows.items()})
     out.update(stored_change_j=led.stored_change, residual_j=led.residual,
                relative_residual=led.relative_residual, leak_percent=led.leak_percent)

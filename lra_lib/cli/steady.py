@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from .common import (add_common, add_drive, add_frequency, drive_of, frequency_of,
-                     stroke_limit_json, warn_stroke)
+from .common import add_common, add_drive, add_frequency, driven, stroke_limit_json, warn_stroke
 
 HELP = "periodic steady state under a sine"
 
@@ -35,13 +34,10 @@ def report(s, system) -> dict:
 def run(args, setup):
     from ..steady import steady_state
 
-    drive, amplitude = drive_of(args, setup)
-    net = setup.network(drive)
-    system = net.system()
-    f = frequency_of(args, setup)
+    model = driven(args, setup)
+    system, f, amplitude = model.system, model.frequency, model.amplitude
     s = steady_state(system, f, amplitude)
-    out = {"network": net.name, "drive": system.input, "amplitude": amplitude,
-           "amplitude_unit": system.input_unit, "frequency_hz": f}
+    out = model.header()
     out.update(report(s, system))
     out.update(stroke_limit_m=stroke_limit_json(system),
                exceeds_stroke_limit=warn_stroke(system, s.amplitudes["stroke"],
