@@ -1,16 +1,20 @@
 """lra_lib: energy flows of a linear resonant actuator in a hand-held case.
 
-The modules follow the data flow::
+The modules follow the data flow, in layers (``tests/test_imports.py`` holds
+them)::
 
-    parameters -> network (elements) -> system (one energy-tracked LinearSystem)
-        -> drives -> simulate -> moments -> ledger
-                  \\-> steady                \\-> metrics -> sweep -> plots
-    networks (the shipped models), model (modes), haptics (events from rest),
-    perception (detection thresholds), closed_forms (the draft's model by hand)
+    elements and systems: parameters, network (elements), netfile (a network
+        from a TOML file), networks (the shipped ones, their builders),
+        system (one energy-tracked LinearSystem), drives, checks
+    analysis: simulate -> moments -> ledger; steady; metrics; model (modes);
+        operating (the mode, ee and the efficiency there); haptics (events);
+        perception; closed_forms; actuators (identified from a datasheet)
+    studies: evaluators -> sweep (grids, samples); io; sensitivity; plots;
+        explorer; bench
+    the book (``lra_lib.book``) and the ``lra`` command (``lra_lib.cli``)
 
-``draft`` keeps the draft study's own method as a reference, ``bench`` times
-it against the library, ``io`` reads and writes files, and ``cli`` is the
-``lra`` command.
+``draft`` keeps the draft study's own method as a reference. The public
+names below load when first used, so that ``import lra_lib`` stays light.
 """
 
 import importlib
