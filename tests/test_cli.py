@@ -261,3 +261,17 @@ def test_every_voltage_steady_result_reports_the_efficiency_limit(capsys):
         if "supply_to_skin_efficiency" in out:
             assert out["supply_to_skin_efficiency"] < out["efficiency_limit"]
     assert "efficiency_limit" not in run_json(capsys, "steady", "--force", "0.05")
+
+
+def test_plot_says_which_value_it_took(capsys, tmp_path):
+    data = tmp_path / "m.nc"
+    assert main(["sweep", "--param", "m2=0.1,0.2,0.3", "--param", "ratio=0.9,1.1",
+                 "--out", str(data)]) == 0
+    capsys.readouterr()
+    out = run_json(capsys, "plot", str(data), "--quantity", "ee", "--x", "ratio",
+                   "--sel", "m2=0.225", "--out", str(tmp_path / "p.png"))
+    assert out["selected"] == {"m2": 0.2}
+    assert "m2=0.225: the sweep has no such value; the nearest, m2 = 0.2 kg" in out["warnings"][0]
+    out = run_json(capsys, "plot", str(data), "--quantity", "ee", "--x", "ratio",
+                   "--sel", "m2=0.2", "--out", str(tmp_path / "q.png"))
+    assert out["warnings"] == []

@@ -26,6 +26,9 @@ def run(args, setup):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    import warnings
+
+    from ..checks import AccuracyWarning
     from ..io import atomic_write, check_writable, load_dataset
     from ..plots import plot_sweep, select
 
@@ -41,6 +44,14 @@ def run(args, setup):
         raise UsageError(f"unknown quantity {args.quantity!r}; known: "
                          f"{', '.join(ds.data_vars)}")
     _, chosen = select(ds, sel)           # the grid values nearest to those asked for
+    for dim, asked in sel.items():
+        taken = chosen[dim]
+        if isinstance(taken, float) and abs(taken - float(asked)) > 1e-9 * max(
+                abs(taken), abs(float(asked)), 1e-300):
+            unit = ds[dim].attrs.get("units", "")
+            unit = "" if unit in ("", "-", "1") else f" {unit}"
+            warnings.warn(f"--sel {dim}={asked}: the sweep has no such value; the nearest, "
+                          f"{dim} = {taken:.6g}{unit}, is plotted", AccuracyWarning)
     ax = plot_sweep(ds, args.quantity, args.x, args.y, sel)
     try:
         atomic_write(out, lambda tmp: ax.figure.savefig(tmp, dpi=150,
