@@ -24,6 +24,7 @@ costs in memory. Two ship:
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from dataclasses import dataclass
 
@@ -86,10 +87,26 @@ def _common(system, energy_suffix, energy_unit, energy_text):
     for name in names:                 # in the order metrics.figures gives them
         text, unit = metrics.FIGURES[name]
         out[name] = Variable(text, unit, 0, ratio=True)
-    if system.roles.transducer is not None and "supply" in system.flows:
+    if _has_limit(system):
         out["efficiency_limit"] = Variable("the most of the supply's power any load can take "
                                            "(the transducer's limit)", "-", 0)
     return out
+
+
+def _common_values(system, result, energy_suffix):
+    """What :func:`_common` declares, from a steady state or a ledger: every flow,
+    the reported amplitudes, the figures (NaN where undefined), the limit."""
+    out = {f"{k}{energy_suffix}": v for k, v in result.flows.items()}
+    out.update({f"{k}_amplitude": result.amplitudes[k] for k in _reported_signals(system)})
+    out.update(metrics.figures(result, undefined="nan"))
+    if _has_limit(system):
+        out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
+                                                  np.shape(result.flows["supply"]))
+    return out
+
+
+def _has_limit(system):
+    return system.roles.transducer is not None and "supply" in system.flows
 
 
 #: The flag every evaluator's result carries, from its ``peak_stroke``.
@@ -121,12 +138,7 @@ class SteadyEvaluator:
     def evaluate(self, system, frequency) -> dict:
         """Every variable but the flag at a unit amplitude, broadcast over the batch."""
         s = steady_state(system, frequency, 1.0)
-        out = {f"{k}_power": v for k, v in s.flows.items()}
-        out.update({f"{k}_amplitude": s.amplitude(k) for k in _reported_signals(system)})
-        out.update(metrics.figures(s, undefined="nan"))
-        if system.roles.transducer is not None and "supply" in system.flows:
-            out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
-                                                      np.shape(s.flows["supply"]))
+        out = _common_values(system, s, "_power")
         out["peak_stroke"] = s.amplitudes["stroke"]
         out["residual"] = s.residual
         lossless = np.logical_and.reduce([np.asarray(s.flows[k]) == 0
@@ -209,7 +221,7 @@ class LedgerEvaluator:
     def prepare(self, base_frequency: float) -> "LedgerEvaluator":
         """The evaluator with its time grid: ``cycles`` periods of ``base_frequency``."""
         t = time_grid(self.cycles / float(base_frequency), self.dt)
-        return _replace(self, t=t, start=window_start(len(t), self.window))
+        return dataclasses.replace(self, t=t, start=window_start(len(t), self.window))
 
     def evaluate(self, system, frequency) -> dict:
         t, dt = self.t, self.dt
@@ -226,12 +238,7 @@ class LedgerEvaluator:
         mom = window_moments(phi, g0, g1, u, self.start, dt,
                              peak_weights=system.signal_vectors(["stroke"]))
         led = ledger_from_moments(system, mom, self.method, peak_signals=("stroke",))
-        out = {f"{k}_energy": v for k, v in led.flows.items()}
-        out.update({f"{k}_amplitude": led.amplitudes[k] for k in _reported_signals(system)})
-        out.update(metrics.figures(led, undefined="nan"))
-        if system.roles.transducer is not None and "supply" in system.flows:
-            out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
-                                                      np.shape(led.flows["supply"]))
+        out = _common_values(system, led, "_energy")
         out["peak_stroke"] = led.peaks["stroke"]
         out["stored_change"] = led.stored_change
         out["residual"] = led.residual
@@ -347,7 +354,6 @@ def _broadcast_system(system, shape):
     def wide(t):
         return Terms(t.shape, tuple((i, j, np.broadcast_to(v, shape)) for i, j, v in t.entries))
 
-    import dataclasses
     return dataclasses.replace(
         system, a_terms=wide(system.a_terms), b_terms=wide(system.b_terms),
         flows={k: wide(t) for k, t in system.flows.items()},
@@ -355,12 +361,6 @@ def _broadcast_system(system, shape):
         signals={k: wide(t) for k, t in system.signals.items()},
         roles=dataclasses.replace(system.roles, stroke_limit=np.broadcast_to(
             system.roles.stroke_limit, shape)))
-
-
-def _replace(obj, **changes):
-    import dataclasses
-
-    return dataclasses.replace(obj, **changes)
 
 
 def evaluator(method: str = "steady", waveform: str = "sine", cycles: float = 400,

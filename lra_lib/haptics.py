@@ -534,8 +534,9 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
 
     # numpy's and scipy's kernels release the GIL: a thread per free core, each
     # with single-threaded BLAS
-    with single_threaded_blas(), concurrent.futures.ThreadPoolExecutor(
-            min(len(groups), free_cores())) as pool:
+    # (the free cores are measured only when there is more than one batch)
+    threads = 1 if len(groups) == 1 else min(len(groups), free_cores())
+    with single_threaded_blas(), concurrent.futures.ThreadPoolExecutor(threads) as pool:
         results = list(pool.map(run, groups))
     where = np.concatenate(groups)
     merged = {}

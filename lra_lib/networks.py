@@ -41,16 +41,17 @@ dissipation, what a finger absorbs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from .network import Actuator, Body, Coil, Connection, Damper, Network, Spring
-from .parameters import LRAParameters
+from .parameters import LRAParameters, parse_number
 
-__all__ = ["NETWORKS", "Builder", "build", "resolve", "with_actuator", "draft", "kelvin_voigt",
+__all__ = ["NETWORKS", "Builder", "build", "resolve", "with_actuator", "split_settings", "draft",
+           "kelvin_voigt",
            "hand", "jig", "adapter", "kelvin_voigt_adapter"]
 
 
@@ -75,6 +76,9 @@ class Builder:
         The drive it has unless one is asked for.
     source : str
         Where it comes from: ``"shipped"``, a file's path, or ``"python"``.
+    values : dict
+        Element values ``NAME.FIELD`` set on every network it builds
+        (:meth:`with_values`). [SI]
     """
 
     name: str
@@ -82,15 +86,52 @@ class Builder:
     parameters: tuple
     default_drive: str = "force"
     source: str = "shipped"
+    values: dict = field(default_factory=dict)
 
     def __call__(self, params=None, drive: str | None = None) -> Network:
         """The network for ``params`` (the draft's by default), with ``drive`` or its own."""
-        return self.function(params, self.default_drive if drive is None else drive)
+        net = self.function(params, self.default_drive if drive is None else drive)
+        return net.with_values(self.values) if self.values else net
 
     def network(self, params=None, drive: str | None = None, values=None) -> Network:
-        """The network for ``params``, then with element values ``NAME.FIELD`` replaced."""
+        """The network for ``params``, then with more element values ``NAME.FIELD`` set."""
         net = self(params, drive)
         return net.with_values(values) if values else net
+
+    def with_values(self, values) -> "Builder":
+        """The same builder, these element values ``NAME.FIELD`` set on every network.
+
+        Raises
+        ------
+        ValueError
+            For a value the network does not have, or an invalid one.
+        """
+        out = replace(self, values={**self.values, **dict(values)})
+        out()                                         # checked now, named where it fails
+        return out
+
+    def with_actuator_parameters(self) -> "Builder":
+        """For a network of fixed values (a file's): its actuator takes the parameters'.
+
+        The moving mass, the spring and the damper to the housing, the coil and
+        the stroke limit follow :class:`~lra_lib.parameters.LRAParameters`'
+        actuator fields (:func:`with_actuator`), which become this builder's
+        parameters: what ``--actuator`` does to a file, and what a book built on
+        one varies. A shipped builder is returned as it is.
+        """
+        if self.parameters:
+            return self
+        fixed = self.function
+
+        def function(params, drive):
+            return with_actuator(fixed(params, drive),
+                                 LRAParameters() if params is None else params)
+
+        fields = tuple(f for f in LRAParameters.field_names()
+                       if LRAParameters.describe(f)["group"] == "actuator")
+        out = replace(self, function=function, parameters=fields)
+        out()
+        return out
 
     def natural_frequency(self, params=None, values=None):
         """The actuator's own f_n, its housing held fixed. [Hz]
@@ -99,7 +140,7 @@ class Builder:
         one whose element values are replaced, follows from its moving mass
         and the springs to its housing.
         """
-        if "f_n" in self.parameters and not values:
+        if "f_n" in self.parameters and not values and not self.values:
             return (LRAParameters() if params is None else params).f_n
         return self.network(params, None, values).actuator_natural_frequency()
 
@@ -112,10 +153,52 @@ class Builder:
             If ``name`` is not one of :attr:`parameters`.
         """
         if name not in self.parameters:
-            own = ", ".join(self.parameters) if self.parameters else "none (its values are " \
-                "its elements', NAME.FIELD)"
-            raise ValueError(f"network {self.name!r} has no parameter {name!r}; its "
+            own = ", ".join(self.parameters) if self.parameters else (
+                "none: set its values NAME.FIELD, " + ", ".join(self().values()))
+            where = "" if self.source in ("shipped", "python") else f" (from {self.source})"
+            raise ValueError(f"network {self.name!r}{where} has no parameter {name!r}; its "
                              f"parameters: {own}")
+
+
+def split_settings(items):
+    """``NAME=VALUE`` items split: a network's parameters, its element values, a network.
+
+    What ``--set`` and ``LRA_SET`` share: a parameter (``m2=0.2``) is left as
+    text for :meth:`~lra_lib.parameters.LRAParameters.from_overrides`; an
+    element value (``case.m=0.3``) is read as a number; ``network=...`` names
+    a network.
+
+    Returns
+    -------
+    params : list of str
+    values : dict of str -> float
+    network : str or None
+
+    Raises
+    ------
+    ValueError
+        For an item without ``=``, a name given twice, or an element value that
+        is not a plain decimal number.
+    """
+    params, values, network, seen = [], {}, None, set()
+    for item in items or ():
+        name, sep, text = str(item).partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ValueError(f"expected NAME=VALUE, got {item!r}")
+        if name in seen:
+            raise ValueError(f"{name} is given twice")
+        seen.add(name)
+        if name == "network":
+            network = text.strip()
+        elif "." in name:
+            try:
+                values[name] = parse_number(text)
+            except ValueError:
+                raise ValueError(f"{name}: {text.strip()!r} is not a number") from None
+        else:
+            params.append(f"{name}={text}")
+    return params, values, network
 
 
 def _shipped(function, groups, default_drive="force"):

@@ -158,11 +158,11 @@ class _Blocks:
     Picklable, so that a distributed cluster's workers can run it.
     """
 
-    def __init__(self, axes, chunks, setup, evaluator, names=None):
+    def __init__(self, axes, chunks, setup, evaluator, variables, names):
         self.axes, self.chunks = axes, chunks
         self.mesh = _mesh(axes)
         self.setup, self.evaluator = setup, evaluator
-        self.names = names
+        self.variables, self.names = variables, names
 
     def part(self, index):
         """The block's columns, each in its broadcast shape."""
@@ -180,9 +180,8 @@ class _Blocks:
         system, f = self.setup.system_and_frequency(part)
         values = self.evaluator.evaluate(system, f)
         amplitude = part.get("amplitude", self.setup.amplitude)
-        variables = self.evaluator.variables(system)
-        values = {k: v * amplitude ** variables[k].order if variables[k].order else v
-                  for k, v in values.items()}
+        order = {k: self.variables[k].order for k in values}
+        values = {k: v * amplitude ** order[k] if order[k] else v for k, v in values.items()}
         values["exceeds_stroke_limit"] = system.roles.exceeds_stroke(
             values["peak_stroke"]).astype(float)
         return values
@@ -192,11 +191,10 @@ class _Blocks:
         out = np.empty((len(self.names),) + shape)
         for sl, piece in self.evaluator.pieces(part, shape):
             values = self.evaluate(piece)
-            variables = self.evaluator.variables(self.setup.base_system)
             for k, name in enumerate(self.names):
                 target = out[k][sl]
                 target[...] = values[name]
-                if not variables[name].ratio and not np.all(np.isfinite(target)):
+                if not self.variables[name].ratio and not np.all(np.isfinite(target)):
                     raise ValueError(f"the sweep's {name} is not finite in double precision "
                                      f"at some points: a swept value is too extreme")
         return out
@@ -548,7 +546,6 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
         params.batch(**swept)
     elements = {c: v for c, v in mesh.items() if "." in c}
     base = builder.network(params, drive, setup.values)
-    setup.base_system = base.system()
     if elements:
         base.with_values(elements)
     evaluator = evaluator.prepare(builder.natural_frequency(params, setup.values))
@@ -559,14 +556,13 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
     # the variables: the evaluator's own, for this network
     system = base.system()
     declared = evaluator.variables(system)
-    probe = list(declared)
-    names = list(probe)
+    names = list(declared)
     if variables is not None:
         variables = [variables] if isinstance(variables, str) else list(variables)
-        unknown = [v for v in variables if v not in probe]
+        unknown = [v for v in variables if v not in declared]
         if unknown:
             raise ValueError(f"unknown variable {unknown[0]!r}; the sweep's variables: "
-                             f"{', '.join(probe)}")
+                             f"{', '.join(declared)}")
         names = list(dict.fromkeys(variables))
 
     # memory: the result (when computed), and the blocks in flight; the blocks
@@ -579,8 +575,8 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
                      f"the result of a sweep of {points:,} points ({len(names)} variables; "
                      f"pass compute=False, or lra sweep --out FILE.nc, to write it block by "
                      f"block, or choose fewer variables)", limit, ResultTooLargeError)
-    chunks = evaluator.chunks(shape, block_limit, workers, len(probe), system, chunk_points)
-    blocks = _Blocks(axes, chunks, setup, evaluator, names)
+    chunks = evaluator.chunks(shape, block_limit, workers, len(declared), system, chunk_points)
+    blocks = _Blocks(axes, chunks, setup, evaluator, declared, names)
 
     import dask.array as da
     from dask.base import tokenize

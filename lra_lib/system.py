@@ -137,11 +137,8 @@ class Roles:
         return dataclasses.replace(self, stroke_limit=pick(self.stroke_limit),
                                    transducer=transducer)
 
-    # the dict these roles replaced, read by name: kept for scripts that use it
-    _LEGACY = {"skin": "skin", "resonator": "resonator", "moving": "moving",
-               "housing": "housing", "stroke_limit": "stroke_limit"}
-
     def __getitem__(self, key):
+        """The dict these roles replaced, read by name: kept for scripts that use it."""
         import warnings
 
         warnings.warn("system.roles[...] is deprecated: use its attributes (roles.skin_body, "
@@ -151,8 +148,8 @@ class Roles:
             return None if self.skin_body is None else self.displacement(self.skin_body)
         if key == "moving_motion":
             return self.moving_displacement
-        if key in self._LEGACY:
-            return getattr(self, self._LEGACY[key])
+        if key in ("skin", "resonator", "moving", "housing", "stroke_limit"):
+            return getattr(self, key)
         raise KeyError(key)
 
     def get(self, key, default=None):

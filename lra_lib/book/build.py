@@ -41,6 +41,16 @@ def _absolute_network(item: str, base: Path) -> str:
     return item
 
 
+def _invalid_set() -> str | None:
+    """What is wrong with ``LRA_SET`` (its parameters and its network), or None."""
+    try:
+        study_parameters()
+        study_network()
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
 def build_book(root: Path | None = None) -> int:
     """Build the report with the parameters of ``LRA_SET``; returns an exit status.
 
@@ -51,11 +61,9 @@ def build_book(root: Path | None = None) -> int:
     """
     root = Path.cwd() if root is None else Path(root)
     items = set_items()
-    try:
-        study_parameters()
-        study_network()
-    except ValueError as exc:
-        print(f"make book: error: {exc}", file=sys.stderr)
+    error = _invalid_set()
+    if error:
+        print(f"make book: error: {error}", file=sys.stderr)
         return 2
     command = [sys.executable, "-m", "lra_lib.book", "jupyter-book", "build", str(root),
                "-W", "-n", "--keep-going"]
@@ -209,11 +217,9 @@ def main(argv=None) -> int:
     if argv == ["pdf"]:
         return build_pdf()
     if argv == ["check"]:
-        try:
-            study_parameters()
-            study_network()
-        except ValueError as exc:
-            print(f"error: {exc}", file=sys.stderr)
+        error = _invalid_set()
+        if error:
+            print(f"error: {error}", file=sys.stderr)
             return 2
         print(f"SET is valid: {' '.join(set_items()) or '(empty: the draft study)'}")
         return 0

@@ -21,7 +21,7 @@ import json
 import os
 import re
 
-from ..parameters import LRAParameters, parse_number
+from ..parameters import LRAParameters
 
 __all__ = ["SET_ENV", "FINDINGS_ENV", "set_items", "study_parameters", "study_network", "banner",
            "show_banner",
@@ -41,23 +41,15 @@ def set_items(text: str | None = None) -> list[str]:
     return [item for item in re.split(r"[\s,]+", text.strip()) if item]
 
 
-def _split(items):
-    """(parameter items, network spec or None, element values {NAME.FIELD: text})."""
-    params, network, values = [], None, {}
-    for item in items:
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        if name == "network" and sep:
-            if network is not None:
-                raise ValueError(f"{SET_ENV}: network is given twice")
-            network = text.strip()
-        elif "." in name and sep:
-            if name in values:
-                raise ValueError(f"{SET_ENV}: {name} is given twice")
-            values[name] = text
-        else:
-            params.append(item)
-    return params, network, values
+def _split(text):
+    """``LRA_SET``'s items split (:func:`lra_lib.networks.split_settings`), its name
+    on every message."""
+    from ..networks import split_settings
+
+    try:
+        return split_settings(set_items(text))
+    except ValueError as exc:
+        raise ValueError(f"{SET_ENV}: {exc}") from None
 
 
 def study_parameters(text: str | None = None) -> LRAParameters:
@@ -72,11 +64,7 @@ def study_parameters(text: str | None = None) -> LRAParameters:
         If an override is malformed, unknown or invalid (the message says
         which, and that it came from ``LRA_SET``).
     """
-    items, _, _ = _split(set_items(text))
-    names = [item.partition("=")[0].strip() for item in items]
-    repeated = sorted({n for n in names if names.count(n) > 1})
-    if repeated:
-        raise ValueError(f"{SET_ENV}: {repeated[0]} is given twice")
+    items, _, _ = _split(text)
     try:
         return LRAParameters.from_overrides(items)
     except ValueError as exc:
@@ -104,38 +92,14 @@ def study_network(text: str | None = None):
     ValueError
         For a network that cannot be read, or a value it does not have.
     """
-    from ..networks import NETWORKS, Builder, resolve, with_actuator
+    from ..networks import resolve
 
-    _, spec, texts = _split(set_items(text))
-    values = {}
-    for name, value in texts.items():
-        try:
-            values[name] = parse_number(value)
-        except ValueError:
-            raise ValueError(f"{SET_ENV}: {name}: {value.strip()!r} is not a number") from None
+    _, values, spec = _split(text)
     try:
-        builder = resolve(spec or "draft")
+        builder = resolve(spec or "draft").with_actuator_parameters()
+        return builder.with_values(values) if values else builder
     except ValueError as exc:
         raise ValueError(f"{SET_ENV}: {exc}") from None
-    if builder.source == "shipped" and not values:
-        return builder
-    fixed = not builder.parameters
-
-    def phone(params=None, drive=None):
-        net = builder(params, drive)
-        if fixed:
-            net = with_actuator(net, LRAParameters() if params is None else params)
-        return net.with_values(values) if values else net
-
-    out = Builder(builder.name, phone, builder.parameters or tuple(
-        f for f in NETWORKS["draft"].parameters
-        if LRAParameters.describe(f)["group"] == "actuator"), builder.default_drive,
-        builder.source)
-    try:
-        out(None, "force")
-    except ValueError as exc:
-        raise ValueError(f"{SET_ENV}: {exc}") from None
-    return out
 
 
 def banner(params: LRAParameters, text: str | None = None) -> str:
@@ -145,7 +109,7 @@ def banner(params: LRAParameters, text: str | None = None) -> str:
     Empty when nothing differs.
     """
     diff = params.differences()
-    _, spec, values = _split(set_items(text))
+    _, values, spec = _split(text)
     if not diff and spec is None and not values:
         return ""
 
@@ -159,7 +123,7 @@ def banner(params: LRAParameters, text: str | None = None) -> str:
         parts.append(f"the network is `{spec}`, with the study's LRA")
     parts += [f"{name} = {value(name, mine)} (draft: {value(name, draft)})"
               for name, (mine, draft) in diff.items()]
-    parts += [f"{name} = {float(v):g}" for name, v in values.items()]
+    parts += [f"{name} = {v:g}" for name, v in values.items()]
     return (":::{important}\nThis page is computed with parameters that differ from the "
             f"draft's Table 1: {'; '.join(parts)}.\n:::")
 

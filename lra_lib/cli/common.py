@@ -12,7 +12,7 @@ import math
 import re
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..parameters import LRAParameters, parse_number
 
@@ -45,14 +45,9 @@ def say(text):
 
 
 # ----------------------------------------------------------------- argument types
-def number(text) -> float:
-    """A number in plain decimal notation (``1.5``, ``-2e-3``); nothing else."""
-    return parse_number(text)
-
-
 def finite(text):
     try:
-        value = number(text)
+        value = parse_number(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not math.isfinite(value):
@@ -239,32 +234,28 @@ def frequency_of(args, setup) -> float:
 # ----------------------------------------------------------------------- the model
 @dataclass(frozen=True)
 class Setup:
-    """The model a command runs: a builder, its parameters, element values on top.
+    """The model a command runs: a builder and its parameters.
 
     Attributes
     ----------
     builder : lra_lib.networks.Builder
+        With ``--set``'s element values on it, and for a file with
+        ``--actuator``, its actuator mapped from the parameters.
     params : LRAParameters
         The shipped networks' parameters (the actuator preset's, then ``--set``).
-    values : dict
-        Element values ``NAME.FIELD`` given with ``--set``. [SI]
-    actuator : str or None
-        The preset named with ``--actuator``, if any.
     """
 
     builder: object
     params: LRAParameters
-    values: dict = field(default_factory=dict)
-    actuator: str | None = None
+
+    @property
+    def values(self) -> dict:
+        """The element values ``NAME.FIELD`` given with ``--set``. [SI]"""
+        return self.builder.values
 
     def network(self, drive: str | None = None):
         """The network, with ``drive`` or its own."""
-        from ..networks import with_actuator
-
-        net = self.builder(self.params, drive)
-        if self.actuator is not None and not self.builder.parameters:
-            net = with_actuator(net, self.params)
-        return net.with_values(self.values) if self.values else net
+        return self.builder(self.params, drive)
 
     def system(self, drive: str | None = None):
         """The network's system, with ``drive`` or the network's own."""
@@ -272,32 +263,19 @@ class Setup:
 
     def natural_frequency(self):
         """The actuator's own f_n (its housing held fixed). [Hz]"""
-        if self.builder.parameters and not self.values and "f_n" in self.builder.parameters:
-            return self.params.f_n
-        return self.network().actuator_natural_frequency()
+        return self.builder.natural_frequency(self.params)
 
-    def params_json(self) -> dict:
-        """Every value the result used, SI: the network's own parameters and values."""
-        if self.builder.parameters:
-            out = {name: getattr(self.params, name) for name in self.builder.parameters}
+    def params_json(self, own: bool = False) -> dict:
+        """Every value the result used, SI. A shipped network's parameters (every
+        field of :class:`LRAParameters`, as the JSON has always had them;
+        ``own``: only the network's) and the element values set; any other
+        network's element values, as built (which say it whole)."""
+        if self.builder.source == "shipped":
+            names = self.builder.parameters if own else LRAParameters.field_names()
+            out = {name: getattr(self.params, name) for name in names}
             out.update({k: float(v) for k, v in self.values.items()})
             return out
         return {k: float(v) for k, v in self.network().values().items()}
-
-
-def _split_set(items):
-    """``--set`` items as (parameters, element values), each {name: text}; refused twice."""
-    plain, dotted = {}, {}
-    for item in items or ():
-        name, sep, text = str(item).partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise UsageError(f"--set: expected NAME=VALUE, got {item!r}")
-        target = dotted if "." in name else plain
-        if name in plain or name in dotted:
-            raise UsageError(f"--set: {name} is given twice")
-        target[name] = text
-    return plain, dotted
 
 
 def deprecated_options(args, network=None):
@@ -323,60 +301,40 @@ def setup_of(args, network=None) -> Setup:
 
     Raises
     ------
-    UsageError or ValueError
+    UsageError
         For a malformed or repeated ``--set``, a parameter or value the
         network does not have, or an invalid value; the message names it.
     """
     from ..actuators import actuator
-    from ..networks import resolve
+    from ..networks import resolve, split_settings
 
     builder = resolve(network or getattr(args, "network", "draft"))
-    plain, dotted = _split_set(getattr(args, "set", []))
     name = getattr(args, "actuator", None) or getattr(args, "deprecated_actuator", None)
-    base = actuator(name or "draft")
-    zeta = getattr(args, "zeta", None)
-    if not builder.parameters:
-        if plain:
-            first = next(iter(plain))
-            values = ", ".join(builder().values())
-            raise UsageError(f"--set: network {builder.name!r} (from {builder.source}) has no "
-                             f"parameter {first!r}; set its values NAME.FIELD: {values}")
-        if zeta is not None:
-            raise UsageError(f"--zeta applies to the shipped networks; for "
-                             f"{builder.name!r} set its actuator's damper, NAME.b=...")
-    items = []
-    for key, text in plain.items():
-        try:
-            number(text)
-        except ValueError:
-            raise UsageError(f"--set: {key}: {text.strip()!r} is not a number") from None
-        items.append(f"{key}={text}")
+    if name is not None:
+        builder = builder.with_actuator_parameters()
     try:
-        params = LRAParameters.from_overrides(items, base)
+        items, values, named = split_settings(getattr(args, "set", []))
+        if named is not None:
+            raise ValueError("choose the network with --network, not --set network=")
+        params = LRAParameters.from_overrides(items, actuator(name or "draft"))
+        for item in items:
+            builder.check_parameter(item.partition("=")[0].strip())
     except ValueError as exc:
         raise UsageError(f"--set: {exc}") from None
-    for key in plain:
-        try:
-            builder.check_parameter(key)
-        except ValueError as exc:
-            raise UsageError(f"--set: {exc}") from None
+    zeta = getattr(args, "zeta", None)
     if zeta is not None:
+        if "zeta" not in builder.parameters:
+            raise UsageError(f"--zeta applies to the shipped networks (or a file with "
+                             f"--actuator); for {builder.name!r} set its actuator's damper, "
+                             f"NAME.b=...")
         try:
             params = params.replace(zeta=zeta)
         except ValueError as exc:
             raise UsageError(f"--zeta: {exc}") from None
-    values = {}
-    for key, text in dotted.items():
-        try:
-            values[key] = number(text)
-        except ValueError:
-            raise UsageError(f"--set: {key}: {text.strip()!r} is not a number") from None
-    setup = Setup(builder, params, values, name)
     try:
-        setup.network()
+        return Setup(builder.with_values(values) if values else builder, params)
     except ValueError as exc:
         raise UsageError(f"--set: {exc}") from None
-    return setup
 
 
 def warn_stroke(system, stroke, what: str) -> bool:

@@ -45,5 +45,6 @@ def run(args, setup):
                              for k, v in row.items()} for row in datasheet_check(params)]
         out["datasheet_met"] = all(row["met"] for row in out["datasheet"])
         out["datasheet_source"] = G1040003D.source
-    out["params"] = setup.params_json()
+    # the JSON keeps every parameter; a person reads the jig network's own
+    out["params"] = setup.params_json(own=not args.json)
     return out

@@ -82,7 +82,7 @@ def run(args, setup):
     if args.range and not args.sample:
         raise UsageError("--range gives a sample's ranges: add --sample sobol:N or lhs:N")
     common = dict(network=setup.builder, drive=drive, amplitude=amplitude, progress=progress,
-                  memory_limit=args.memory, values=setup.values)
+                  memory_limit=args.memory)
     if not args.param and not args.sample:
         if args.var or args.scheduler or args.chunk_points:
             raise UsageError("--var, --scheduler and --chunk-points need a grid of --param "
