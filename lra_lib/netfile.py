@@ -164,6 +164,9 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
                 raise at.error(where, f"{field}: {end!r} is not a body (bodies: "
                                       f"{', '.join(sorted(names))}, or {GROUND!r})")
         a, b = pair
+        if a == b:
+            raise at.error(where, f"{field}: {a!r} twice; it joins two different bodies "
+                                  f"(or a body and {GROUND!r})")
         if a == GROUND:
             a, b = b, a
         if a == GROUND:

@@ -298,7 +298,8 @@ class Network:
         if self.drive not in DRIVES:
             raise ValueError(f"drive must be one of {', '.join(DRIVES)}, got {self.drive!r}")
         if self.drive != "force" and self.coil is None:
-            raise ValueError(f"a {self.drive} drive needs a coil")
+            raise ValueError(f"network {self.name!r} has no coil: a {self.drive} drive needs "
+                             f"one (drive it with a force)")
         dampers = {d.name for d in self.dampers}
         for name in self.skin:
             if name not in dampers:

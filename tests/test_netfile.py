@@ -219,3 +219,15 @@ def test_a_ledger_over_a_file_network_closes():
     led = energy_ledger(simulate(system, t, drives.sine(t, 150.0)))
     assert led.relative_residual < 1e-9
     assert led["wrist_damper"] > 0
+
+
+def test_a_file_refuses_an_element_on_one_body_and_a_missing_coil(tmp_path, capsys):
+    path = tmp_path / "mine.toml"
+    path.write_text(BASE.replace('[actuator]\nbetween = ["lra", "case"]',
+                                 '[actuator]\nbetween = ["lra", "lra"]'))
+    with pytest.raises(ValueError, match=r"\[actuator\]: between: 'lra' twice"):
+        load_network(path)
+    coilless = tmp_path / "coilless.toml"
+    coilless.write_text(BASE.split("[coil]")[0] + "[skin]" + BASE.split("[skin]")[1])
+    assert main(["steady", "--network", str(coilless), "--voltage", "1"]) == 2
+    assert "network 'draft_file' has no coil" in capsys.readouterr().err

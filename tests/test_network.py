@@ -198,7 +198,7 @@ def test_skin_input_force_is_the_skins_push(name):
     (dict(springs=(Spring("k", "a", "c", 1.0),)), "joins 'c', which is not a body"),
     (dict(springs=(Spring("k", "a", "a", 1.0),)), "must join a body to another body"),
     (dict(actuator=Actuator("a", "a")), "two bodies"),
-    (dict(drive="voltage"), "a voltage drive needs a coil"),
+    (dict(drive="voltage"), "has no coil: a voltage drive needs one"),
     (dict(drive="pressure"), "drive must be one of force, current, voltage"),
     (dict(skin=("nothing",)), "skin names 'nothing', which is not a damper"),
     (dict(dampers=(Damper("source", "a", None, 1.0),)), "flow name 'source' is used twice"),
