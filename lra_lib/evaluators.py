@@ -119,7 +119,8 @@ class SteadyEvaluator:
 
     #: The sweep's ``method`` attribute.
     method = "steady"
-    #: Grid points evaluated at once (a block of the sweep), at most.
+    #: Grid points evaluated at once (a block of the sweep), at most
+    #: (:data:`lra_lib.sweep.STEADY_CHUNK`).
     chunk_points: int = 2**16
 
     def variables(self, system) -> dict:

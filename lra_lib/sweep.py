@@ -66,6 +66,9 @@ __all__ = ["SWEEP_METHODS", "EXPERIMENTS", "DRIVE_DIMENSIONS", "sweep", "draft_s
            "progress_callback", "sweep_blocks"]
 
 EXPERIMENTS = ("drive", "natural")
+#: Grid points a steady-state block holds at most (the evaluator's, kept here by
+#: its old name for scripts that read it).
+STEADY_CHUNK = 2**16
 #: How long to wait for a distributed scheduler to answer.
 CONNECT_TIMEOUT = "10s"
 #: Dimensions that are not parameters: name -> (long name, unit).

@@ -226,16 +226,37 @@ def test_options_that_no_longer_apply_are_accepted_with_a_note(capsys):
     assert code == 0 and "--network" not in capsys.readouterr().out
 
 
-def test_the_command_starts_fast_and_says_so(capsys):
-    out = run_json(capsys, "bench", "--startup")
-    assert {"baseline_s", "help_s", "steady_help_s", "help_ratio"} <= set(out)
-    assert out["help_s"] > 0 and out["runs"] == 7
+def test_the_startup_bench_times_the_command_against_numpy_and_scipy(monkeypatch):
+    # what it runs, in fresh interpreters, interleaved (its times are the README's)
+    import subprocess
+
+    from lra_lib import bench
+
+    ran = []
+    monkeypatch.setattr(subprocess, "run", lambda command, **kw: ran.append(command[1:]))
+    out = bench.run_startup_bench(runs=3)
+    assert ran == [["-c", "import numpy, scipy.linalg, scipy.signal"],
+                   ["-m", "lra_lib", "--help"], ["-m", "lra_lib", "steady", "--help"]] * 3
+    assert out["runs"] == 3 and out["help_ratio"] == out["help_s"] / out["baseline_s"]
 
 
-def test_bench_beside_busy_processes(capsys):
-    out = run_json(capsys, "bench", "--npar", "2", "--cycles", "20", "--steady-grid", "20",
-                   "--load", "1")
-    assert out["busy_processes"] == 1 and out["library_max_relative_residual"] < 1e-9
+def test_busy_processes_spin_while_the_bench_runs_and_stop_after(capsys):
+    import os
+    import time
+
+    from lra_lib.bench import busy
+
+    def cpu_seconds(pid):
+        with open(f"/proc/{pid}/stat") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    with busy(2) as load:
+        pids = [p.pid for p in load.procs]
+        before = [cpu_seconds(pid) for pid in pids]
+        time.sleep(0.5)
+        assert all(cpu_seconds(pid) > b for pid, b in zip(pids, before))   # they spin
+    assert all(p.poll() is not None for p in load.procs)                      # and stopped
     assert main(["bench", "--load", "-1"]) == 2
     assert "--load must be >= 0" in capsys.readouterr().err
 

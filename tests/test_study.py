@@ -177,6 +177,11 @@ def test_a_chapter_rerun_on_a_network_file(monkeypatch):
     text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
                      for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     assert "wrist.toml" in text
+    glued = {o["metadata"]["scrapbook"]["name"]: o["data"]["application/papermill.record/text/plain"]
+             for c in nb.cells if c.cell_type == "code" for o in c.outputs
+             if "scrapbook" in o.get("metadata", {})}
+    assert float(glued["closure_startup"]) < 1e-9          # its three dampers balance
+    assert "do not hold" not in text or "closes from rest" not in text
 
 
 @pytest.mark.parametrize("form", ["$(shell touch {m})", "${{shell touch {m}}}",
