@@ -41,6 +41,8 @@ from .steady import steady_state
 __all__ = ["Variable", "SteadyEvaluator", "LedgerEvaluator", "EventEvaluator", "evaluator",
            "METHODS"]
 
+#: Grid points a steady-state block holds at most, by default.
+STEADY_CHUNK = 2**16
 #: The sweep's methods: the steady state, or a ledger of a simulation.
 METHODS = LEDGER_METHODS + ("steady",)
 
@@ -119,9 +121,8 @@ class SteadyEvaluator:
 
     #: The sweep's ``method`` attribute.
     method = "steady"
-    #: Grid points evaluated at once (a block of the sweep), at most
-    #: (:data:`lra_lib.sweep.STEADY_CHUNK`).
-    chunk_points: int = 2**16
+    #: Grid points evaluated at once (a block of the sweep), at most.
+    chunk_points: int = STEADY_CHUNK
 
     def variables(self, system) -> dict:
         """Name -> :class:`Variable`, in order, for this system."""

@@ -59,6 +59,7 @@ import xarray as xr
 from .checks import (DEFAULT_MEMORY_LIMIT, AccuracyWarning, ResultTooLargeError, check_memory,
                      free_cores, single_threaded_blas)
 from .evaluators import METHODS as SWEEP_METHODS
+from .evaluators import STEADY_CHUNK  # noqa: F401 (its old home, for scripts that read it)
 from .networks import NETWORKS, resolve
 from .parameters import LRAParameters
 
@@ -66,9 +67,7 @@ __all__ = ["SWEEP_METHODS", "EXPERIMENTS", "DRIVE_DIMENSIONS", "sweep", "draft_s
            "progress_callback", "sweep_blocks"]
 
 EXPERIMENTS = ("drive", "natural")
-#: Grid points a steady-state block holds at most (the evaluator's, kept here by
-#: its old name for scripts that read it).
-STEADY_CHUNK = 2**16
+
 #: How long to wait for a distributed scheduler to answer.
 CONNECT_TIMEOUT = "10s"
 #: Dimensions that are not parameters: name -> (long name, unit).
