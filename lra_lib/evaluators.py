@@ -95,13 +95,19 @@ def _common(system, energy_suffix, energy_unit, energy_text):
     return out
 
 
-def _common_values(system, result, energy_suffix):
+def _common_values(system, result, energy_suffix, names=None):
     """What :func:`_common` declares, from a steady state or a ledger: every flow,
-    the reported amplitudes, the figures (NaN where undefined), the limit."""
-    out = {f"{k}{energy_suffix}": v for k, v in result.flows.items()}
-    out.update({f"{k}_amplitude": result.amplitudes[k] for k in _reported_signals(system)})
-    out.update(metrics.figures(result, undefined="nan"))
-    if _has_limit(system):
+    the reported amplitudes, the figures (NaN where undefined), the limit; or
+    only the ``names`` among them."""
+    def wanted(name):
+        return names is None or name in names
+
+    out = {f"{k}{energy_suffix}": v for k, v in result.flows.items()
+           if wanted(f"{k}{energy_suffix}")}
+    out.update({f"{k}_amplitude": result.amplitudes[k] for k in _reported_signals(system)
+                if wanted(f"{k}_amplitude")})
+    out.update(metrics.figures(result, undefined="nan", names=names))
+    if _has_limit(system) and wanted("efficiency_limit"):
         out["efficiency_limit"] = np.broadcast_to(metrics.efficiency_limit(system),
                                                   np.shape(result.flows["supply"]))
     return out
@@ -137,17 +143,20 @@ class SteadyEvaluator:
         """Itself: the steady state needs no time grid."""
         return self
 
-    def evaluate(self, system, frequency) -> dict:
-        """Every variable but the flag at a unit amplitude, broadcast over the batch."""
+    def evaluate(self, system, frequency, names=None) -> dict:
+        """Every variable but the flag at a unit amplitude, broadcast over the
+        batch; or only ``names`` and the peak stroke (the flag's)."""
         s = steady_state(system, frequency, 1.0)
-        out = _common_values(system, s, "_power")
+        out = _common_values(system, s, "_power", names)
         out["peak_stroke"] = s.amplitudes["stroke"]
-        out["residual"] = s.residual
-        lossless = np.logical_and.reduce([np.asarray(s.flows[k]) == 0
-                                          for k in system.losses])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out["relative_residual"] = np.where(lossless, np.nan,
-                                                np.abs(s.residual) / np.abs(s.source_total))
+        if names is None or "residual" in names:
+            out["residual"] = s.residual
+        if names is None or "relative_residual" in names:
+            lossless = np.logical_and.reduce([np.asarray(s.flows[k]) == 0
+                                              for k in system.losses])
+            with np.errstate(invalid="ignore", divide="ignore"):
+                out["relative_residual"] = np.where(lossless, np.nan,
+                                                    np.abs(s.residual) / np.abs(s.source_total))
         return out
 
     def bytes_per_point(self, system, n_variables: int) -> float:
@@ -225,7 +234,9 @@ class LedgerEvaluator:
         t = time_grid(self.cycles / float(base_frequency), self.dt)
         return dataclasses.replace(self, t=t, start=window_start(len(t), self.window))
 
-    def evaluate(self, system, frequency) -> dict:
+    def evaluate(self, system, frequency, names=None) -> dict:
+        """Every variable but the flag (or ``names`` and the peak stroke) at a
+        unit amplitude."""
         t, dt = self.t, self.dt
         f = np.asarray(frequency)
         if self.waveform == "sine":
@@ -240,7 +251,7 @@ class LedgerEvaluator:
         mom = window_moments(phi, g0, g1, u, self.start, dt,
                              peak_weights=system.signal_vectors(["stroke"]))
         led = ledger_from_moments(system, mom, self.method, peak_signals=("stroke",))
-        out = _common_values(system, led, "_energy")
+        out = _common_values(system, led, "_energy", names)
         out["peak_stroke"] = led.peaks["stroke"]
         out["stored_change"] = led.stored_change
         out["residual"] = led.residual
@@ -319,7 +330,9 @@ class EventEvaluator:
     def prepare(self, base_frequency: float) -> "EventEvaluator":
         return self
 
-    def evaluate(self, system, frequency) -> dict:
+    def evaluate(self, system, frequency, names=None) -> dict:
+        """Every variable but the flag (``names`` is accepted for the evaluators'
+        common call: an event's figures come together)."""
         from .haptics import haptic_events
 
         shape = np.broadcast_shapes(system.batch_shape, np.shape(frequency))

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.fft
-import scipy.linalg
 import scipy.signal
 
 from .checks import check_sampling, free_cores, show, single_threaded_blas
 from .ledger import energy_ledger
+from .linalg import expm
 from .metrics import exceeds_stroke_limit, peak
 from .model import check_resolved
 from .simulate import Trajectory, block_starts
@@ -318,6 +318,17 @@ class HapticEvents:
         return self.input_energy * (np.asarray(displacement) / self.peak_envelope) ** 2
 
 
+#: Time constants of the slowest mode an event's energies are integrated over
+#: after the drive ends (its amplitude falls to e^-7, about 0.1 %). [-]
+RING_TIME_CONSTANTS = 7.0
+#: Of those, the time constants sampled for the envelope: its decay to a tenth
+#: of its peak takes about ln 10 = 2.3 of them. [-]
+RECORD_TIME_CONSTANTS = 4.0
+#: An envelope still above this fraction of its peak in the record's last
+#: period was cut short: its event is sampled to RING_TIME_CONSTANTS. [-]
+ENVELOPE_AT_END = 0.03
+
+
 def _check_positive(name, value, unit=""):
     if not (np.all(np.isfinite(value)) and np.all(np.asarray(value) > 0)):
         raise ValueError(f"{name} must be finite and > 0{' ' + unit if unit else ''}, "
@@ -369,7 +380,7 @@ def _step_weight(m, q, dt):
     big[..., :k, :k] = -np.swapaxes(mq, -1, -2)
     big[..., :k, k:] = q
     big[..., k:, k:] = mq
-    e = scipy.linalg.expm(big * np.asarray(h)[:, None, None, None])
+    e = expm(big * np.asarray(h)[:, None, None, None])
     step = e[..., k:, k:]
     w = np.swapaxes(step, -1, -2) @ e[..., :k, k:]
     for _ in range(doublings):
@@ -437,11 +448,15 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     the oscillator's two states added is autonomous and its exact step over
     any interval is one matrix exponential. Each event is sampled
     ``samples_per_period`` times per period of its own frequency for the
-    drive, the brake and a ring-down of :func:`ring_down_time` (the batch's
-    longest, in periods); a drive or brake that ends between samples ends
-    with a shorter step, exactly. The energies are the exact integrals of the
-    flows' powers (Van Loan), and the envelope is :func:`vibration_envelope`
-    of the sampled skin displacement.
+    drive, the brake and :data:`RECORD_TIME_CONSTANTS` of its slowest mode
+    after them; a drive or brake that ends between samples ends with a
+    shorter step, exactly. The energies are the exact integrals of the
+    flows' powers (Van Loan) to :func:`ring_down_time` (seven time
+    constants), and the envelope is :func:`vibration_envelope` of the
+    sampled skin displacement: within about 1e-5 of a record seven time
+    constants long (tested), and an event whose envelope has not fallen
+    below :data:`ENVELOPE_AT_END` of its peak by the record's end is
+    sampled to the end.
 
     Parameters
     ----------
@@ -526,11 +541,30 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     groups = [order[lo:lo + batch] for lo in range(0, size, batch)]
     names = list(system.sources) if flows == "sources" else list(system.flows)
 
-    def run(idx):
+    def run(idx, constants=RECORD_TIME_CONSTANTS):
+        # the ring-down sampled for ``constants`` time constants, its energy to
+        # RING_TIME_CONSTANTS (exact, unsampled)
         n_ring = int(np.ceil(ring[idx].max() * spp))
-        return _event_batch(system, shape, idx, flat_f[idx], spp,
-                            phases + [(0.0, 0.0, True, n_ring / spp)], end_periods, names,
-                            record)
+        n_rec = min(n_ring, int(np.ceil(ring[idx].max() * spp * constants
+                                        / RING_TIME_CONSTANTS)))
+        # each event's record ends at its own time constants, whatever its batch
+        record_end = (end_periods + ring[idx] * constants / RING_TIME_CONSTANTS) / flat_f[idx]
+        out = _event_batch(system, shape, idx, flat_f[idx], spp,
+                           phases + [(0.0, 0.0, True, n_rec / spp),
+                                     (0.0, 0.0, None, (n_ring - n_rec) / spp)],
+                           end_periods, names, record, record_end)
+        short = out.pop("end_envelope") > ENVELOPE_AT_END * out["peak_envelope"]
+        if n_rec < n_ring and np.any(short):
+            # an envelope not yet below its threshold (beats of close modes, say):
+            # those events sampled to the end
+            redo = run(idx if record else idx[short], RING_TIME_CONSTANTS)
+            if record:
+                return redo
+            for k, v in redo.items():
+                if k not in ("t", "envelope"):
+                    out[k] = np.array(out[k]) if np.ndim(out[k]) else out[k]
+                    out[k][short] = v
+        return out
 
     # numpy's and scipy's kernels release the GIL: a thread per free core, each
     # with single-threaded BLAS
@@ -558,8 +592,9 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                         **extra)
 
 
-def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record):
-    """One batch of :func:`haptic_events`: flat indices ``idx`` of the systems."""
+def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record, record_end):
+    """One batch of :func:`haptic_events`: flat indices ``idx`` of the systems,
+    each event's skin displacement recorded up to its ``record_end`` [s]."""
     a = np.broadcast_to(system.a, shape + system.a.shape[-2:]).reshape(
         (-1,) + system.a.shape[-2:])[idx]
     b = np.broadcast_to(system.b, shape + system.b.shape[-2:]).reshape(
@@ -583,6 +618,15 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record)
         part = steps - full if steps - full > 1e-9 else 0.0
         if full == 0 and not part:
             continue
+        if oscillating is None:
+            # the ring-down's unsampled end: only its flows' energies, exactly
+            if len(names) != len(system.sources):
+                m = _augmented(a, b, omega, 0.0, 0.0)
+                t_map = _input_map(n, count, omega, 0.0, 0.0)
+                q_z = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None]
+                w = _step_weight(m, q_z, steps * dt)
+                energy = energy + np.einsum("ei,efij,ej->ef", z, w, z)
+            continue
         om = omega if oscillating else np.zeros_like(omega)
         m = _augmented(a, b, om, sine_gain, cosine_gain)
         t_map = _input_map(n, count, om, sine_gain, cosine_gain)
@@ -592,7 +636,7 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record)
         q_z = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None] if weigh else None
         c_z = c_w @ t_map
         if full:
-            step = scipy.linalg.expm(m * dt[:, None, None])
+            step = expm(m * dt[:, None, None])
             weight = _step_weight(m, q_z, dt) if weigh else None
             out, z, e = _outputs(step, c_z, z, full, weight)
             energy = energy + e
@@ -606,7 +650,7 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record)
             if weigh:
                 w = _step_weight(m, q_z, h)
                 energy = energy + np.einsum("ei,efij,ej->ef", z, w, z)
-            z = np.einsum("eij,ej->ei", scipy.linalg.expm(m * h[:, None, None]), z)
+            z = np.einsum("eij,ej->ei", expm(m * h[:, None, None]), z)
         start += steps
     rest = _input_map(n, count, omega, 0.0, 0.0)       # the drive off: the states only
     records.append(np.einsum("ekz,ez->ek", c_w @ rest, z)[:, None])
@@ -614,6 +658,9 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record)
     rec = np.concatenate(records, axis=-2)             # (events, samples, [skin, stroke, v])
     t = np.concatenate(offsets)[None, :] * dt[:, None]
     x, stroke, v = rec[..., 0], rec[..., 1], rec[..., 2]
+    kept = t <= record_end[:, None] * (1 + 1e-12)
+    x = np.where(kept, x, 0.0)
+    last = kept.sum(axis=-1) - 1
     # in units of each event's own sample interval the cut-off f/3 is the same
     # for every event, so one filter serves the batch
     env = vibration_envelope(x, 1.0, 1.0 / spp)
@@ -624,6 +671,9 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record)
     last10 = t[rows, env.shape[-1] - 1 - np.argmax(above10[:, ::-1], axis=-1)]
     drive_end = end_periods / f
     out = dict(energies=energy, peak_envelope=top,
+               end_envelope=np.take_along_axis(
+                   env, np.maximum(last[:, None] - np.arange(spp)[None, :], 0), axis=-1
+               ).max(axis=-1),
                peak_skin_displacement=_interpolated_peak(x),
                peak_skin_velocity=_interpolated_peak(v), peak_stroke=_interpolated_peak(stroke),
                rise_time=rise, decay_time=np.maximum(last10 - drive_end, 0.0),

@@ -220,23 +220,28 @@ def motional_impedance(steady):
     return steady.phasor("back_emf") / steady.phasor("current")
 
 
-def figures(result, undefined: str = "raise") -> dict:
+def figures(result, undefined: str = "raise", names=None) -> dict:
     """Every figure of :data:`FIGURES` that the result's system defines.
 
     ``undefined="nan"``: the shares are NaN, not an error, where nothing is
     dissipated (what a sweep wants: such points are named in a warning).
+    ``names``: only these of them (all by default), in :data:`FIGURES`' order.
     """
-    out = {}
     has_skin = result.system.roles.has_skin
     has_coil = "supply" in result.flows
+    available = []
     if has_skin:
-        out["ee"] = ee(result, undefined)
-        out["eo_displacement"] = eo_displacement(result)
-        out["eo_velocity"] = eo_velocity(result)
-        out["gain"] = gain(result)
+        available += ["ee", "eo_displacement", "eo_velocity", "gain"]
     if has_coil:
-        out["supply_to_mechanical_efficiency"] = supply_to_mechanical_efficiency(result,
-                                                                                 undefined)
+        available += ["supply_to_mechanical_efficiency"]
         if has_skin:
-            out["supply_to_skin_efficiency"] = supply_to_skin_efficiency(result, undefined)
-    return out
+            available += ["supply_to_skin_efficiency"]
+    wanted = available if names is None else [k for k in available if k in set(names)]
+    compute = {"ee": lambda: ee(result, undefined),
+               "eo_displacement": lambda: eo_displacement(result),
+               "eo_velocity": lambda: eo_velocity(result),
+               "gain": lambda: gain(result),
+               "supply_to_mechanical_efficiency":
+                   lambda: supply_to_mechanical_efficiency(result, undefined),
+               "supply_to_skin_efficiency": lambda: supply_to_skin_efficiency(result, undefined)}
+    return {k: compute[k]() for k in wanted}

@@ -180,7 +180,7 @@ class _Blocks:
     def evaluate(self, part):
         """Every variable of the points ``part`` (columns in broadcast shapes)."""
         system, f = self.setup.system_and_frequency(part)
-        values = self.evaluator.evaluate(system, f)
+        values = self.evaluator.evaluate(system, f, set(self.names))
         amplitude = part.get("amplitude", self.setup.amplitude)
         order = {k: self.variables[k].order for k in values}
         values = {k: v * amplitude ** order[k] if order[k] else v for k, v in values.items()}
@@ -613,6 +613,8 @@ def _numeric(grid, params, network, drive, amplitude, evaluator, frequency, rati
                     amplitude_units=system.input_unit, **evaluator.attrs(), system=system.name,
                     **({"frequency": float(frequency)} if frequency is not None else {}),
                     **({"ratio": float(ratio)} if ratio is not None else {}))
+    if system.input == "voltage" and ds.attrs.get("waveform") in ("sine", "burst"):
+        ds.attrs["voltage_rms"] = float(amplitude) / np.sqrt(2.0)   # a datasheet's figure
     if builder.source != "shipped":
         ds.attrs["network_source"] = builder.source
     for pname in builder.parameters:

@@ -246,13 +246,20 @@ class Terms:
             shared between the forms of one system, it is filled as needed.
         """
         cache = {} if cache is None else cache
-        total = 0.0
+        total = None
         for i, j, value in self.entries:
             key = (min(i, j), max(i, j))
             if key not in cache:
-                cache[key] = real[i] * real[j] + imag[i] * imag[j]
-            total = total + value * cache[key]
-        return 0.5 * np.asarray(total)
+                product = real[i] * real[j]
+                product += imag[i] * imag[j]
+                cache[key] = product
+            term = value * cache[key]
+            if total is not None and np.shape(total) == np.broadcast_shapes(np.shape(total),
+                                                                         np.shape(term)):
+                total += term                  # in place: the batch's arrays are large
+            else:
+                total = term if total is None else total + term
+        return 0.5 * np.asarray(0.0 if total is None else total)
 
     def mean_abs_product(self, real, imag) -> np.ndarray:
         r"""The scale of :meth:`mean_product`'s terms: :math:`\tfrac12\sum_{ij}|Q_{ij}|

@@ -406,8 +406,10 @@ def test_a_sweep_of_events_is_the_engine_point_by_point():
             point = ds.sel(zeta=z, ratio=r)
             assert float(point["input_energy"]) == pytest.approx(float(one.input_energy),
                                                                  rel=1e-12)
+            # an envelope is measured on a finite record (zero-padded to the
+            # batch's FFT size): within 1e-5 of any other batch's
             assert float(point["peak_envelope"]) == pytest.approx(float(one.peak_envelope),
-                                                                  rel=1e-12)
+                                                                  rel=1e-5)
             assert bool(point["exceeds_stroke_limit"]) == bool(one.exceeds_stroke_limit)
 
 

@@ -249,3 +249,27 @@ def test_batched_events_refuse_systems_without_skin_or_damping():
     batch = networks.draft(LRAParameters().batch(zeta=[0.01, 0.1]), "voltage").system()
     with pytest.raises(ValueError, match="must broadcast"):
         haptic_events(batch, [150.0, 151.0, 152.0])
+
+
+def test_a_record_cut_short_is_sampled_to_the_end(monkeypatch):
+    """The ring-down is sampled for RECORD_TIME_CONSTANTS and its energies
+    integrated to RING_TIME_CONSTANTS; where the record is cut before the
+    envelope falls (forced here with a record of half a time constant), the
+    event is sampled to the end, and both give the fully sampled figures."""
+    from lra_lib import haptics
+
+    p = LRAParameters()
+    system = networks.draft(p.batch(zeta=np.array([0.01, 0.05, 0.2])), "voltage").system()
+    f, _ = _model.lra_modes(system)
+    monkeypatch.setattr(haptics, "RECORD_TIME_CONSTANTS", haptics.RING_TIME_CONSTANTS)
+    full = haptic_events(system, f, brake_cycles=1, flows="all")
+    for constants in (4.0, 0.5):
+        monkeypatch.setattr(haptics, "RECORD_TIME_CONSTANTS", constants)
+        cut = haptic_events(system, f, brake_cycles=1, flows="all")
+        for name in full.flows:
+            np.testing.assert_allclose(cut.flows[name], full.flows[name], rtol=1e-10,
+                                       atol=1e-12 * np.abs(full.flows["source"]).max())
+        np.testing.assert_allclose(cut.peak_envelope, full.peak_envelope, rtol=1e-5)
+        # to the sample: within one sample interval of the full record's
+        np.testing.assert_allclose(cut.decay_time, full.decay_time, atol=1.01 / (32 * f.min()))
+        np.testing.assert_allclose(cut.rise_time, full.rise_time, atol=1.01 / (32 * f.min()))

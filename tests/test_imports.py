@@ -24,6 +24,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "lra_lib"
 
 LAYERS = {
     "elements": {"parameters", "network", "netfile", "networks", "system", "drives", "checks",
+                 "linalg",
                  "formatting"},
     "analysis": {"simulate", "moments", "ledger", "steady", "metrics", "model", "haptics",
                  "perception", "closed_forms", "convergence", "actuators", "draft", "operating"},

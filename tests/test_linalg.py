@@ -1,0 +1,53 @@
+"""The batched matrix exponential against 40-digit arithmetic and scipy."""
+import mpmath
+import numpy as np
+import pytest
+import scipy.linalg
+
+from lra_lib import LRAParameters, networks
+from lra_lib.linalg import expm
+
+
+def _reference(a):
+    with mpmath.workdps(40):
+        return np.array(mpmath.expm(mpmath.matrix(a.tolist())).tolist(), dtype=float)
+
+
+@pytest.mark.parametrize("drive", ["force", "current", "voltage"])
+@pytest.mark.parametrize("dt, tolerance", [(1e-6, 1e-14), (1 / (32 * 150), 1e-14),
+                                           (1e-2, 1e-12)])
+def test_a_network_step_to_round_off(drive, dt, tolerance):
+    """A network's states mix units (m, m/s, A): balanced, the steps of a
+    haptic event (32 a period) are as accurate as double precision allows
+    (normwise 1e-14, as scipy's). A step of 10 ms squares the coil's pole
+    (2e5 /s) about ten times, each squaring adding its round-off: 1e-12 (for
+    scipy's too)."""
+    a = networks.draft(LRAParameters(), drive).system().a * dt
+    ref = _reference(a)
+    scale = np.abs(ref).max()
+    assert np.abs(expm(a[None])[0] - ref).max() <= tolerance * scale
+    assert np.abs(scipy.linalg.expm(a) - ref).max() <= tolerance * scale
+
+
+def test_a_stack_equals_scipy_matrix_by_matrix():
+    """Random matrices of 1-norms from 1e-4 to about 100, each scaled by its own
+    power of two: normwise within 1e-11 of scipy's (an exponential of norm
+    ||A|| has a condition number of about ||A||)."""
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(5, 7, 6, 6)) * np.geomspace(1e-4, 30, 7)[None, :, None, None]
+    out = expm(a)
+    assert out.shape == a.shape
+    for idx in np.ndindex(a.shape[:2]):
+        ref = scipy.linalg.expm(a[idx])
+        assert np.abs(out[idx] - ref).max() <= 1e-11 * np.abs(ref).max()
+
+
+def test_special_stacks():
+    assert expm(np.zeros((0, 3, 3))).shape == (0, 3, 3)
+    np.testing.assert_allclose(expm(np.zeros((2, 3, 3))), np.broadcast_to(np.eye(3), (2, 3, 3)),
+                               rtol=0, atol=1e-15)
+    bad = np.zeros((2, 2, 2))
+    bad[1, 0, 0] = np.inf
+    out = expm(bad)
+    np.testing.assert_allclose(out[0], np.eye(2), rtol=0, atol=1e-15)
+    assert not np.isfinite(out[1]).all()
