@@ -42,6 +42,7 @@ sphinx:
     stamp: book/_ext
     authoryear: book/_ext
     parallel_reads: book/_ext
+    print_style: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon

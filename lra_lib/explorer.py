@@ -31,7 +31,7 @@ __all__ = ["DRIVE_CHOICES", "NETWORK_CHOICES", "ACTUATOR_CHOICES", "new_figure",
 
 #: The drive menu: label -> drive of the network (1 N, 1 A or 1 V).
 DRIVE_CHOICES = {"sine, 1 N force": "force", "sine, 1 A current": "current",
-                 "sine, 1 V voltage": "voltage"}
+                 "sine, 1 V rms voltage": "voltage"}
 #: The networks the explorer offers (those with skin).
 NETWORK_CHOICES = {"the draft's skin (series)": "draft",
                    "Kelvin-Voigt skin (parallel)": "kelvin_voigt",
@@ -60,7 +60,8 @@ def view(params: LRAParameters, ratio: float = 1.0, drive: str = "force",
     ratio : float
         Drive frequency over f_n (unless ``at_mode``).
     drive : str
-        ``"force"`` (1 N), ``"current"`` (1 A) or ``"voltage"`` (1 V).
+        ``"force"`` (1 N), ``"current"`` (1 A), amplitudes, or ``"voltage"``
+        (1 V rms, as a datasheet rates a drive: 1.414 V peak).
     figure : Figure, optional
         From :func:`new_figure`; drawn on if given.
     ratios : array_like, optional
@@ -81,11 +82,13 @@ def view(params: LRAParameters, ratio: float = 1.0, drive: str = "force",
     system = build(network, params, drive).system()
     mode = modes(system).lra_frequency_hz
     f_drive = mode if at_mode else ratio * params.f_n
-    here = steady_state(system, f_drive)
+    amplitude = np.sqrt(2.0) if drive == "voltage" else 1.0
+    here = steady_state(system, f_drive, amplitude)
     skin = system.roles.skin_displacement
     total = float(here.source_total)
     state = {
-        "network": network, "drive": drive, "input_unit": system.input_unit,
+        "network": network, "drive": drive,
+        "input_unit": "V rms" if drive == "voltage" else system.input_unit,
         "drive_frequency_hz": f_drive, "lra_mode_hz": mode, "at_mode": bool(at_mode),
         "x_lra_amplitude_m": float(here.amplitude("x_lra")),
         "x_skin_amplitude_m": float(here.amplitude(skin)),
@@ -99,7 +102,7 @@ def view(params: LRAParameters, ratio: float = 1.0, drive: str = "force",
         "shares": {name: float(here.flows[name]) / total for name in system.losses},
     }
     if figure is not None:
-        scan = steady_state(system, ratios * params.f_n)
+        scan = steady_state(system, ratios * params.f_n, amplitude)
         _draw(figure, ratios * params.f_n, scan, state)
     return state
 
@@ -221,7 +224,7 @@ class Explorer:
                                   "LRA damping ratio ζ", log=True, readout_format=".4g", **kw),
             "ratio": _float_slider(1.0, 0.5, 2.0, 0.005, "drive frequency / f_n",
                                    readout_format=".3f", **kw),
-            "at_mode": widgets.Checkbox(value=False, description="drive at the LRA's mode",
+            "at_mode": widgets.Checkbox(value=True, description="drive at the LRA's mode",
                                         **kw),
             "m2": _float_slider(p.m2, 0.05, 0.5, 0.005, "case mass M2 [kg]",
                                 readout_format=".4g", **kw),
@@ -243,7 +246,8 @@ class Explorer:
         self.note = widgets.HTML(
             "<p>The controls start at this study's parameters "
             f"(ζ = {p.zeta:g}, M2 = {p.m2:g} kg, {p.n_contact} contacts, "
-            f"K_skin = {p.k_skin:g} N/m, B_sk = {p.b_skin:g} N s/m), exactly.</p>")
+            f"K_skin = {p.k_skin:g} N/m, B_sk = {p.b_skin:g} N s/m), exactly, and "
+            "at the book's operating point: a 1 N force at the LRA's mode.</p>")
         self.summary = widgets.HTML()
         self.ratios = np.linspace(0.5, 2.0, n_freq)
         self.figure = new_figure()

@@ -55,15 +55,16 @@ def _display(da, quantity):
 
 
 def _cell_text(value):
-    """2 to 3 significant figures, never e-notation."""
+    """Three significant figures, trailing zeros kept (1.20 beside 1.22, 0.100
+    beside 0.0990: one precision in a map), integers from 100, never e-notation."""
     if not np.isfinite(value):
         return ""
     a = abs(value)
     if a >= 100:
         return f"{value:.0f}"
-    if a >= 0.1 or a == 0:
-        return f"{value:.3g}"
-    return f"{value:.2g}" if a >= 1e-3 else "<0.001"
+    if a == 0:
+        return "0"
+    return f"{value:#.3g}".rstrip(".") if a >= 1e-3 else "<0.001"
 
 
 def book_style() -> None:
@@ -328,6 +329,10 @@ def plot_sweep(ds, quantity: str, x: str | None = None, y: str | None = None,
     return ax
 
 
+#: The sketches' label size, for a figure drawn at the page's width. [pt]
+SKETCH_FONT = 10
+
+
 def _spring(ax, x0, x1, y, label, coils=5, height=0.08, small=False):
     xs = np.linspace(x0 + 0.15 * (x1 - x0), x1 - 0.15 * (x1 - x0), 2 * coils + 1)
     ys = y + height * np.array([0] + [(-1) ** i for i in range(2 * coils - 1)] + [0])
@@ -335,7 +340,7 @@ def _spring(ax, x0, x1, y, label, coils=5, height=0.08, small=False):
     ax.plot(xs, ys, "k", lw=1.0)
     ax.plot([xs[-1], x1], [y, y], "k", lw=1.0)
     ax.text((x0 + x1) / 2, y + height + 0.03, label, ha="center", va="bottom",
-            fontsize=6.5 if small else 9)
+            fontsize=SKETCH_FONT - 1 if small else SKETCH_FONT)
 
 
 def _damper(ax, x0, x1, y, label, width=0.08, small=False):
@@ -345,7 +350,8 @@ def _damper(ax, x0, x1, y, label, width=0.08, small=False):
             [y + width, y + width, y - width, y - width], "k", lw=1.0)
     ax.plot([mid + 0.03, mid + 0.03], [y - 0.8 * width, y + 0.8 * width], "k", lw=2)
     ax.plot([mid + 0.12, x1], [y, y], "k", lw=1.0)
-    ax.text(mid, y - width - 0.03, label, ha="center", va="top", fontsize=6.5 if small else 9)
+    ax.text(mid, y - width - 0.03, label, ha="center", va="top",
+            fontsize=SKETCH_FONT - 1 if small else SKETCH_FONT)
 
 
 def draw_network(network, ax=None):
@@ -361,20 +367,31 @@ def draw_network(network, ax=None):
     """
     from matplotlib.patches import FancyArrowPatch, Rectangle
 
+    width, gap = 1.2, 2.3
+    units = len(network.bodies) * (width + gap) + 0.9
     if ax is None:
-        _, ax = plt.subplots(figsize=(2.4 * len(network.bodies) + 2.0, 2.8),
-                             layout="constrained")
-    width, gap = 1.2, 1.4
+        # drawn at the page's width, so that its labels are read at their size
+        _, ax = plt.subplots(figsize=(min(7.0, 0.62 * units), 2.3), layout="constrained")
+    # a character's width in data units at the figure's scale: long labels wrap
+    # at their underscores, and boxes widen to their names
+    char = 0.55 * SKETCH_FONT / 72 / (0.95 * ax.figure.get_figwidth() / units)
+    width = max(width, char * max(len(b.name) for b in network.bodies) + 0.25)
+    units = len(network.bodies) * (width + gap) + 0.9
+
+    def fit(label, room):
+        return label.replace("_", "\n") if char * len(label) > 0.9 * room else label
+
     place = {b.name: k * (width + gap) for k, b in enumerate(network.bodies)}
     last = network.bodies[-1].name
     wall = place[last] + width + gap
     for k, b in enumerate(network.bodies):
         x = place[b.name]
         ax.add_patch(Rectangle((x, -0.5), width, 1.0, fc="#dde6f0", ec="k", lw=1.2))
-        ax.text(x + width / 2, 0.0, b.name, ha="center", va="center", fontsize=8)
+        ax.text(x + width / 2, 0.0, b.name, ha="center", va="center", fontsize=SKETCH_FONT)
         ax.add_patch(FancyArrowPatch((x + 0.1, 0.72), (x + 0.6, 0.72), arrowstyle="-|>",
                                      mutation_scale=10, lw=1.0))
-        ax.text(x + 0.65, 0.72, f"x_{b.name}", ha="left", va="center", fontsize=7)
+        ax.text(x + 0.65, 0.72, f"x_{b.name}", ha="left", va="center",
+                fontsize=SKETCH_FONT - 1)
     pairs = {}
     for e in network.springs + network.dampers:
         pairs.setdefault((e.a, e.b), []).append(e)
@@ -384,7 +401,7 @@ def draw_network(network, ax=None):
         for e, y in zip(elements, levels):
             draw = _spring if hasattr(e, "stiffness") else _damper
             if b is None and a == last:
-                draw(ax, place[a] + width, wall, y, e.name, small=True)
+                draw(ax, place[a] + width, wall, y, fit(e.name, gap), small=True)
                 ground_right = True
             elif b is None:
                 x = place[a] + width / 2 + y
@@ -394,11 +411,13 @@ def draw_network(network, ax=None):
             else:
                 left, right = sorted((a, b), key=place.get)
                 if abs(network.body_names.index(a) - network.body_names.index(b)) == 1:
-                    draw(ax, place[left] + width, place[right], y, e.name, small=True)
+                    draw(ax, place[left] + width, place[right], y, fit(e.name, gap),
+                         small=True)
                 else:
                     x0, x1 = place[left] + width / 2, place[right] + width / 2
                     ax.plot([x0, x0, x1, x1], [0.5, 1.15, 1.15, 0.5], "k", lw=1.0)
-                    ax.text((x0 + x1) / 2, 1.2, e.name, ha="center", va="bottom", fontsize=7)
+                    ax.text((x0 + x1) / 2, 1.2, e.name, ha="center", va="bottom",
+                            fontsize=SKETCH_FONT - 1)
     if ground_right:
         ax.add_patch(Rectangle((wall, -0.6), 0.15, 1.2, fc="none", ec="k", hatch="///", lw=0))
         ax.plot([wall, wall], [-0.6, 0.6], "k", lw=1.5)
@@ -409,7 +428,7 @@ def draw_network(network, ax=None):
         ax.add_patch(FancyArrowPatch((start, -0.7), (end, -0.7), arrowstyle="-|>",
                                      mutation_scale=11, lw=1.4, color="C3"))
         ax.text(x, -0.85, "-f" if sign < 0 else "+f", ha="center", va="top", color="C3",
-                fontsize=8)
+                fontsize=SKETCH_FONT)
     ax.set_xlim(-0.3, wall + 0.6)
     ax.set_ylim(-1.6, 1.5)
     ax.set_aspect("equal")
@@ -431,7 +450,7 @@ def _vertical(ax, x, y0, y1, label, spring=True):
                                                        mid + 0.12], "k", lw=1.0)
         ax.plot([x - 0.07, x + 0.07], [mid + 0.05, mid + 0.05], "k", lw=2)
         ax.plot([x, x], [mid - 0.1, y1], "k", lw=1.0)
-    ax.text(x + 0.12, (y0 + y1) / 2, label, ha="left", va="center", fontsize=7)
+    ax.text(x + 0.12, (y0 + y1) / 2, label, ha="left", va="center", fontsize=SKETCH_FONT - 1)
 
 
 def plot_summary(curves: dict, axes=None):

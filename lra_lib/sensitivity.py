@@ -91,8 +91,10 @@ def _ranges(case):
 
 
 def evaluate(case: str, values: dict, params: LRAParameters | None = None,
-             chunk: int = 4096) -> dict:
+             chunk: int = 4096, report=None) -> dict:
     """The outputs at each point of ``values`` (parameter -> array), for one case.
+
+    ``report(done, total)``, if given, is called after each chunk of points.
 
     Returns
     -------
@@ -117,11 +119,13 @@ def evaluate(case: str, values: dict, params: LRAParameters | None = None,
             steady_state(voltage, f))
         events = haptic_events(voltage, f)
         out["click_energy"][sl] = events.scaled_to_envelope(threshold_displacement(f, "grasp"))
+        if report is not None:
+            report(sl.stop, n)
     return out
 
 
 def sobol_indices(case: str = "draft", n: int = 512, params: LRAParameters | None = None,
-                  seed: int = 0, progress=None) -> xr.Dataset:
+                  seed: int = 0, progress=None, report=None) -> xr.Dataset:
     """First-order and total Sobol' indices of the outputs' logarithms, for one case.
 
     Parameters
@@ -137,6 +141,8 @@ def sobol_indices(case: str = "draft", n: int = 512, params: LRAParameters | Non
         Seed of the Sobol' sequence's scrambling and of the bootstrap.
     progress : callable, optional
         Called as ``progress(text)`` before each stage.
+    report : callable, optional
+        Called as ``report(done, total)`` as the points are evaluated.
 
     Returns
     -------
@@ -172,7 +178,7 @@ def sobol_indices(case: str = "draft", n: int = 512, params: LRAParameters | Non
     if progress is not None:
         progress(f"sensitivity {case}: evaluating {len(x):,} points (steady states and "
                  f"clicks)")
-    y = evaluate(case, values, params)
+    y = evaluate(case, values, params, report=report)
     rows = {}
     for output in OUTPUTS:
         v = y[output]

@@ -76,7 +76,11 @@ def test_steady(capsys):
 def test_steady_every_network_and_drive(capsys, network, drive):
     out = run_json(capsys, "steady", "--network", network, *drive, "--frequency", "170")
     system = networks.build(network, None, drive[0][2:]).system()
-    s = steady_state(system, 170.0, float(drive[1]))
+    # --voltage is the sine's rms: its amplitude is sqrt(2) times it
+    amplitude = float(drive[1]) * (np.sqrt(2) if drive[0] == "--voltage" else 1.0)
+    s = steady_state(system, 170.0, amplitude)
+    assert out["amplitude"] == pytest.approx(amplitude, rel=1e-15)
+    assert ("voltage_rms_v" in out) == (drive[0] == "--voltage")
     assert out["source_power_w"] == pytest.approx(float(s["source"]), rel=1e-12)
     assert abs(out["residual_power_w"]) < 1e-9 * out["source_power_w"] + 1e-18
     assert ("ee" in out) == (network != "jig")
@@ -85,7 +89,8 @@ def test_steady_every_network_and_drive(capsys, network, drive):
 
 def test_steady_voltage_drive(capsys):
     out = run_json(capsys, "steady", "--voltage", "2", "--set", "r_e=12", "--ratio", "1.01")
-    s = steady_state(networks.draft(LRAParameters(r_e=12.0), "voltage").system(), 1.01 * 150, 2.0)
+    s = steady_state(networks.draft(LRAParameters(r_e=12.0), "voltage").system(), 1.01 * 150,
+                     2.0 * np.sqrt(2))             # 2 V rms
     assert out["supply_power_w"] == pytest.approx(float(s["supply"]), rel=1e-12)
     assert out["copper_loss_power_w"] == pytest.approx(float(s["copper_loss"]), rel=1e-12)
     assert out["supply_to_skin_efficiency"] == pytest.approx(
@@ -115,9 +120,9 @@ def test_simulate_every_network(capsys, network):
 @pytest.mark.parametrize("network", ["draft", "kelvin_voigt", "hand"])
 def test_burst(capsys, network):
     out = run_json(capsys, "burst", "--network", network, "--cycles", "4", "--brake", "2",
-                   "--voltage", "2", "--zeta", "0.05")
+                   "--voltage", "2", "--zeta", "0.05", "--ratio", "1")
     system = networks.build(network, LRAParameters(zeta=0.05), "voltage").system()
-    e = haptic_event(system, 150.0, n_cycles=4, brake_cycles=2, amplitude=2.0)
+    e = haptic_event(system, 150.0, n_cycles=4, brake_cycles=2, amplitude=2.0 * np.sqrt(2))
     assert out["input_energy_j"] == pytest.approx(e.input_energy, rel=1e-12)
     assert out["peak_skin_displacement_m"] == pytest.approx(e.peak_skin_displacement, rel=1e-12)
     assert out["just_perceptible_energy_j"] < out["input_energy_j"]
@@ -262,15 +267,15 @@ def test_busy_processes_spin_while_the_bench_runs_and_stop_after(capsys):
 
 
 def test_a_stroke_beyond_the_limit_is_a_named_warning(capsys):
-    # the draft's 1 N at f_n swings the LRA's mass far beyond its 0.5 mm
+    # the draft's 1 N at the mode swings the LRA's mass far beyond its 0.5 mm
     code = main(["steady", "--json"])
     out, err = capsys.readouterr()
     result = json.loads(out)
     assert code == 0 and result["exceeds_stroke_limit"] is True
     note = result["warnings"][0]
-    assert "7.59 mm" in note and "0.5 mm" in note and note in err
+    assert "11.1 mm" in note and "0.5 mm" in note and note in err
     # within the limit: no warning
-    out = run_json(capsys, "steady", "--force", "0.05")
+    out = run_json(capsys, "steady", "--force", "0.04")
     assert out["exceeds_stroke_limit"] is False and out["warnings"] == []
 
 
@@ -296,3 +301,52 @@ def test_plot_says_which_value_it_took(capsys, tmp_path):
     out = run_json(capsys, "plot", str(data), "--quantity", "ee", "--x", "ratio",
                    "--sel", "m2=0.2", "--out", str(tmp_path / "q.png"))
     assert out["warnings"] == []
+
+
+def test_sensitivity_prints_a_table_with_units_and_progress(capsys, monkeypatch):
+    from lra_lib.cli import common
+
+    monkeypatch.setattr(common.time, "perf_counter", iter(range(0, 1000, 5)).__next__)
+    assert main(["sensitivity", "--n", "8"]) == 0
+    out, err = capsys.readouterr()
+    assert "f_n        150 to 240 Hz" in out and "N," not in out
+    assert "S1" in out and "±" in out and len(out.splitlines()) < 60
+    assert "% (88/88 points)" in err
+    # the JSON is the nested record it was
+    result = run_json(capsys, "sensitivity", "--n", "8")
+    assert set(result["indices"]["ee"]["m2"]) == {"S1", "S1_conf", "ST", "ST_conf"}
+    assert result["ranges"]["f_n"] == [150.0, 240.0]
+
+
+def test_human_output_reads_at_a_glance(capsys):
+    assert main(["steady", "--voltage", "0.2"]) == 0
+    out = capsys.readouterr()[0]
+    rows = {k: v.strip().replace("\u00a0", " ")
+            for k, v in (line.split(None, 1) for line in out.splitlines())}
+    assert rows["amplitude"] == "282.8 mV peak" and "amplitude_unit" not in rows
+    assert rows["voltage_rms"] == "200 mV"
+    assert rows["x_lra_phase"].endswith("°")
+    assert rows["a_case_amplitude"].endswith(" g)")
+    assert "residual" not in rows
+    assert main(["burst"]) == 0
+    rows = dict(line.split(None, 1) for line in capsys.readouterr()[0].splitlines()
+                if not line.startswith(" "))
+    assert "input_energy" not in rows and "supply_energy" in rows   # the same energy once
+    assert main(["jig"]) == 0
+    out = capsys.readouterr()[0].replace("\u00a0", " ")
+    assert "  m1      5 g" in out and "  l_e     40 µH" in out and "0.0005" not in out
+
+
+def test_a_voltage_sweep_carries_its_rms(capsys, tmp_path):
+    from lra_lib.io import load_dataset
+
+    path = tmp_path / "v.nc"
+    run_json(capsys, "sweep", "--param", "zeta=0.01,0.05", "--voltage", "2", "--out", str(path))
+    ds = load_dataset(path)
+    assert ds.attrs["amplitude"] == pytest.approx(2 * np.sqrt(2), rel=1e-15)
+    assert ds.attrs["voltage_rms"] == pytest.approx(2.0, rel=1e-15)
+    one = steady_state(networks.draft(LRAParameters(zeta=0.05), "voltage").system(),
+                       float(ds["frequency"].values) if "frequency" in ds else 150.0,
+                       2 * np.sqrt(2))
+    assert float(ds["supply_power"].sel(zeta=0.05)) == pytest.approx(float(one["supply"]),
+                                                                     rel=1e-12)

@@ -15,11 +15,22 @@ def _lines(ex):
     return [line.get_ydata().copy() for line in ex.figure.axes[0].get_lines()[:3]]
 
 
-def test_starts_at_the_drafts_values(ex):
-    # 1 N at f_n, by the three-mass closed form
-    h = closed_forms.three_mass_response(LRAParameters(), 150.0)
+def test_starts_at_the_drafts_values_and_the_books_operating_point(ex):
+    # 1 N at the LRA's mode, by the three-mass closed form
+    f = ex.state["lra_mode_hz"]
+    assert ex.state["drive_frequency_hz"] == f and ex.controls["at_mode"].value
+    h = closed_forms.three_mass_response(LRAParameters(), f)
     assert ex.state["x_skin_amplitude_m"] == pytest.approx(abs(h[2]), rel=1e-9)
     assert ex.state["drive"] == "force"
+
+
+def test_the_first_view_is_the_static_pages():
+    from lra_lib.explorer import view
+
+    live = Explorer().state
+    static = view(LRAParameters(), drive="force", at_mode=True)     # book/explorer.md's
+    for key in ("ee", "x_skin_amplitude_m", "drive_frequency_hz", "lra_mode_hz"):
+        assert live[key] == static[key]
 
 
 def test_zeta_slider_changes_efficiency_and_curves(ex):
@@ -38,13 +49,14 @@ def test_skin_and_case_controls(ex):
     ex.controls["b_skin"].value = 2.0
     p = ex.parameters()
     assert (p.n_contact, p.m2, p.k_skin, p.b_skin) == (2, 0.18, pytest.approx(600.0), 2.0)
-    h = closed_forms.three_mass_response(p, 150.0)
+    h = closed_forms.three_mass_response(p, ex.state["drive_frequency_hz"])
     assert ex.state["x_skin_amplitude_m"] == pytest.approx(abs(h[2]), rel=1e-9)
 
 
 def test_drive_and_network_menus(ex):
-    ex.controls["drive"].value = "sine, 1 V voltage"
+    ex.controls["drive"].value = "sine, 1 V rms voltage"
     assert ex.state["drive"] == "voltage"
+    ex.controls["at_mode"].value = False
     ex.controls["ratio"].value = 1.2
     assert ex.state["drive_frequency_hz"] == pytest.approx(180.0)
     marker = ex.figure.axes[0].get_lines()[3].get_xdata()[0]
@@ -86,6 +98,8 @@ def test_starts_exactly_at_the_parameters_and_clamps_nothing(values):
 
 
 def test_at_mode_and_actuator_menu(ex):
+    ex.controls["at_mode"].value = False
+    assert not ex.controls["ratio"].disabled
     ex.controls["at_mode"].value = True
     assert ex.state["drive_frequency_hz"] == pytest.approx(ex.state["lra_mode_hz"], rel=1e-12)
     assert ex.controls["ratio"].disabled and "the LRA's mode" in ex.summary.value

@@ -35,19 +35,21 @@ def refused(capsys, args, fragment):
 
 @pytest.mark.parametrize("args, fragment", [
     # a time step too coarse for the drive
-    (["simulate", "--set", "f_n=1e5", "--json"], "sampled 0.1 times a period"),
-    (["simulate", "--dt", "0.01", "--json"], "use dt <= 0.000667 s"),
+    (["simulate", "--set", "f_n=1e5", "--ratio", "1", "--json"], "sampled 0.1 times a period"),
+    (["simulate", "--dt", "0.01", "--ratio", "1", "--json"], "use dt <= 0.000667 s"),
     (["burst", "--dt", "0.002", "--json"], "at least 10 are needed"),
     (["sweep", "--set", "f_n=1e5", "--out", "x.nc"], "sampled"),
     # stiff parameter sets
-    (["simulate", "--set", "m_skin=1e-18", "--json"], "discretised model grows"),
-    (["simulate", "--set", "m_skin=1e-16", "--voltage", "1", "--json"], "too extreme for dt"),
-    (["simulate", "--set", "k_skin=1e15", "--voltage", "1", "--json"], "does not close"),
+    (["simulate", "--set", "m_skin=1e-18", "--ratio", "1", "--json"], "discretised model grows"),
+    (["simulate", "--set", "m_skin=1e-16", "--voltage", "1", "--ratio", "1", "--json"],
+     "too extreme for dt"),
+    (["simulate", "--set", "k_skin=1e15", "--voltage", "1", "--ratio", "1", "--json"],
+     "does not close"),
     (["simulate", "--set", "l_e=1e-15", "--voltage", "1", "--json"], "does not close"),
     # NaN or null, never with exit 0
-    (["steady", "--zeta", "0", "--set", "b_skin=0", "--json"], "ee is undefined"),
+    (["steady", "--zeta", "0", "--set", "b_skin=0", "--ratio", "1", "--json"], "ee is undefined"),
     (["steady", "--ratio", "1e-300", "--json"], "undefined"),
-    (["simulate", "--zeta", "1e300", "--json"], "not finite in double precision"),
+    (["simulate", "--zeta", "1e300", "--ratio", "1", "--json"], "not finite in double precision"),
     (["simulate", "--force", "1e308", "--json"], "overflow double precision"),
     (["simulate", "--voltage", "1e308", "--json"], "overflow double precision"),
     (["simulate", "--force", "1e-320", "--json"], "underflow double precision"),
@@ -56,7 +58,7 @@ def refused(capsys, args, fragment):
      "undefined"),
     # tracebacks promised away
     (["burst", "--cycles", "0.001"], "shorter than two time steps"),
-    (["steady", "--zeta", "1e300"], "undefined"),
+    (["steady", "--zeta", "1e300", "--ratio", "1"], "undefined"),
     (["steady", "--ratio", "1e300"], "undefined"),
     (["modes", "--set", "f_n=1e200"], "must be finite"),
     (["steady", "--voltage", "1", "--set", "bl=1e200"], "undefined"),
@@ -236,8 +238,8 @@ def test_random_parameters_over_decades_close_or_are_refused(scales, drive):
 # ------------------------------------------------ the steady-state path, guarded
 @pytest.mark.parametrize("args, fragment", [
     # the phasor solve cannot represent the model: the balance does not close
-    (["steady", "--set", "k_skin=1e20", "--json"], "steady state of draft (force drive) "
-                                                   "does not close"),
+    (["steady", "--set", "k_skin=1e20", "--ratio", "1", "--json"],
+     "steady state of draft (force drive) does not close"),
     (["sweep", "--param", "k_skin=1e300,1", "--out", "x.nc"], "does not close"),
     (["steady", "--voltage", "1", "--set", "r_e=1e300", "--json"], "steady state"),
     (["sweep", "--param", "r_e=1e300,8", "--voltage", "1", "--out", "x.nc"], "steady state"),
@@ -275,13 +277,15 @@ def test_the_stiff_skin_is_right_where_it_is_accepted(capsys):
     # clamped limit; at 1e14 a warning says how far the balance closes
     values = []
     for k in ("1e6", "1e8", "1e10"):
-        # 0.05 N: within the stroke limit, so that no warning is expected
-        assert main(["steady", "--set", f"k_skin={k}", "--force", "0.05", "--json"]) == 0
+        # 0.04 N at the mode: within the stroke limit, so that no warning is expected
+        assert main(["steady", "--set", f"k_skin={k}", "--force", "0.04", "--ratio", "1",
+                     "--json"]) == 0
         out, err = capsys.readouterr()
         values.append(json.loads(out)["ee"])
         assert err == ""
     assert values[2] == pytest.approx(values[1], rel=1e-3)
-    assert main(["steady", "--set", "k_skin=1e14", "--force", "0.05", "--json"]) == 0
+    assert main(["steady", "--set", "k_skin=1e14", "--force", "0.04", "--ratio", "1",
+                 "--json"]) == 0
     out, err = capsys.readouterr()
     assert "closes only to" in err and json.loads(out)["warnings"]
 

@@ -68,7 +68,8 @@ def test_a_four_body_file_runs_through_every_command(capsys, tmp_path):
     system = net.with_values({"wrist.m": 0.1}).system()
     out = run_json(capsys, "steady", "--network", str(WRIST_FILE), "--set", "wrist.m=0.1",
                    "--frequency", "160")
-    s = steady_state(system, 160.0)
+    s = steady_state(system, 160.0, np.sqrt(2))          # its own drive: 1 V rms
+    assert out["voltage_rms_v"] == 1.0
     assert out["supply_power_w"] == pytest.approx(float(s["supply"]), rel=1e-12)
     assert out["wrist_damper_power_w"] == pytest.approx(float(s["wrist_damper"]), rel=1e-12)
     assert abs(out["residual_power_w"]) < 1e-9 * out["supply_power_w"]

@@ -100,6 +100,7 @@ if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
 PAGE_FACTS = """
 const maths = Array.from(document.querySelectorAll('.math'));
 return {
+  text: (document.querySelector('.bd-article') || document.body).innerText,
   math: maths.length,
   typeset: maths.filter(m => m.querySelector('mjx-container')).length,
   rawTex: maths.filter(m => !m.querySelector('mjx-container')).map(m => m.textContent.slice(0, 60)),
@@ -178,6 +179,10 @@ def test_page_is_whole(page, server, browser):
         assert not facts["scrolled"], f"{page}: cut off behind a scrollbar: {facts['scrolled']}"
     broken = [src for src, complete, width in facts["images"] if not (complete and width > 0)]
     assert not broken, f"{page}: images not loaded: {broken}"
+    # the reader's text is the current answer: the book's history is in the commit log
+    history = re.findall(r"[^.]*\b(?:earlier|previous|former) (?:edition|version)\b[^.]*",
+                         facts["text"], re.I)
+    assert not history, f"{page}: edit history in the text: {history[:2]}"
 
     page_url = browser.current_url          # index.html redirects to the first chapter
     for href in facts["links"]:
@@ -205,7 +210,8 @@ def test_the_pdf_has_every_chapter():
     from lra_lib.study import book_pages
     reader = PdfReader(str(PDF))
     titles = [item.title for item in reader.outline]
-    pages = book_pages(ROOT)
+    from lra_lib.book.build import APPENDIX_PAGES
+    pages = [p for p in book_pages(ROOT) if p not in APPENDIX_PAGES]
     assert len(titles) == len(pages)
     import unicodedata
     from html import unescape
@@ -220,6 +226,50 @@ def test_the_pdf_has_every_chapter():
             f"the PDF lacks {page}"
     assert "\\frac" not in text and "\\begin{" not in text       # every equation typeset
     assert len(reader.pages) > len(pages)
+
+
+API_PDF = ROOT / "_build" / "lra-api.pdf"
+
+
+def _pdf_or_skip(path):
+    if not path.exists():
+        if REQUIRED:
+            pytest.fail(f"{path.name} is not built (make pdf)")
+        pytest.skip(f"{path.name} is not built (make pdf)")
+    from pypdf import PdfReader
+    return PdfReader(str(path))
+
+
+@pytest.mark.parametrize("path", [PDF, API_PDF], ids=["book", "api"])
+def test_the_pdf_stands_alone(path):
+    """No link into the building machine's files; internal links go to pages of
+    the PDF; every page has the build stamp and its page number; no blank page."""
+    reader = _pdf_or_skip(path)
+    n = len(reader.pages)
+    internal = 0
+    for k, page in enumerate(reader.pages):
+        text = " ".join((page.extract_text() or "").split())
+        assert f"page {k + 1} of {n}" in text, f"{path.name}: page {k + 1} has no page number"
+        assert "Built " in text and "lra_lib" in text, f"{path.name}: page {k + 1} has no stamp"
+        assert len(text) > len(f"page {k + 1} of {n}") + 80 or page.get("/Resources", {}).get(
+            "/XObject"), f"{path.name}: page {k + 1} is blank"
+        for ref in page.get("/Annots") or []:
+            annot = ref.get_object()
+            action = annot.get("/A")
+            action = action.get_object() if action is not None else {}
+            uri = str(action.get("/URI", ""))
+            assert not uri.startswith("file:"), f"{path.name}: page {k + 1} links to {uri}"
+            internal += action.get("/S") == "/GoTo" or "/Dest" in annot
+    if path == PDF:
+        assert internal > 50            # the chapters' cross-references and citations
+
+
+def test_the_api_reference_is_outside_the_books_pdf():
+    book = _pdf_or_skip(PDF)
+    api = _pdf_or_skip(API_PDF)
+    assert "API reference" not in [item.title for item in book.outline]
+    assert [item.title for item in api.outline] == ["API reference"]
+    assert len(api.pages) > 20 and len(book.pages) < 150
 
 
 def test_every_chapter_has_a_page():

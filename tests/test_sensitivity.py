@@ -12,7 +12,7 @@ from lra_lib.sensitivity import CASES, FACTORS, OUTPUTS, sobol_indices
 def test_indices_of_a_known_function(monkeypatch):
     # log10 of each output is one factor, linearly: that factor's indices are 1,
     # every other factor's 0
-    def fake(case, values, params=None):
+    def fake(case, values, params=None, report=None):
         out = {"ee": 10 ** values["m2"],
                "supply_to_skin_efficiency": 10 ** (values["k_skin"] / 1000),
                "click_energy": 10 ** (values["m2"] + values["k_skin"] / 1000)}

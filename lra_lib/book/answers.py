@@ -32,7 +32,7 @@ from ..perception import threshold_displacement
 from ..sensitivity import FACTORS
 from ..steady import steady_state
 
-__all__ = ["Number", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
+__all__ = ["Number", "HEADLINE_KEYS", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
            "CLICK_BAND", "SUMMARY_ZETAS"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
@@ -215,6 +215,18 @@ def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, fl
     return np.asarray(cost), 1 / (2 * mode.lra_damping_ratio)
 
 
+#: The key numbers the introduction's table gives; the conclusions list the rest.
+HEADLINE_KEYS = ("f_mode", "ee_resonant", "ee_damped", "eta_resonant", "same_frequency_ratio",
+                 "low_loss_ratio", "detuning_draft", "click_resonant", "click_damped",
+                 "real_ee", "parallel_over_series")
+
+#: The detection thresholds in words, where a table first names them.
+THRESHOLD_WORDS = {"grasp": "grasp threshold: the least vibration a hand holding an "
+                            "object feels",
+                   "contactor": "contactor threshold: the least vibration a fingertip "
+                                "feels on a large probe"}
+
+
 def _click_numbers(p, f_mode, condition="grasp"):
     def just(z, fc):
         event = haptic_event(_draft(p.replace(zeta=z), "voltage"), fc)
@@ -227,7 +239,7 @@ def _click_numbers(p, f_mode, condition="grasp"):
     return {
         "click_resonant": Number(resonant, "J",
                                  f"supply energy of a just-perceptible 4-cycle click at the "
-                                 f"mode ({condition} threshold), ζ = {ZETA_RESONANT:g}",
+                                 f"mode, ζ = {ZETA_RESONANT:g} ({THRESHOLD_WORDS[condition]})",
                                  "battery_view", 1e6, "µJ", ".1f"),
         "click_damped": Number(float(damped.min()), "J",
                                f"the cheapest such click for ζ = {ZETA_DAMPED:g} over {where}",
@@ -254,7 +266,8 @@ def _hand_numbers(p):
     k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
     return {
         "parallel_over_series": Number(rows["kelvin_voigt"] / rows["draft"], "-",
-                                       "ee at the mode, Kelvin-Voigt skin over the draft's",
+                                       "ee at the mode, the Kelvin–Voigt skin (spring and "
+                                       "damper in parallel) over the draft's (in series)",
                                        "hands", digits=".0f"),
         "ee_stiff_skin": Number(at_mode("draft", p.replace(k_skin=k_high)).ee, "-",
                                 f"ee at the mode with K_skin = {k_high:g} N/m per contact",

@@ -124,19 +124,25 @@ def book_pages(root: Path) -> list[str]:
     return [p[:-3] if p.endswith((".md", ".ipynb")) else p for p in pages]
 
 
+#: Pages printed into a PDF of their own beside the book's (the library's API
+#: reference is half the pages of the book's size and not read in order).
+APPENDIX_PAGES = ("book/api",)
+
+
 def build_pdf(root: Path | None = None) -> int:
-    """The built report as one PDF, ``_build/lra-book.pdf``; returns an exit status.
+    """The built report as PDFs: ``_build/lra-book.pdf`` (the book) and
+    ``_build/lra-api.pdf`` (the API reference); returns an exit status.
 
     Every page of ``_build/html``, in the order of ``_toc.yml``, is printed
     by headless Chromium (the theme's print styles; MathJax given time to
-    typeset), and the pages are joined with an outline entry per chapter.
-    Offline: nothing is fetched.
+    typeset) and the pages are joined with an outline entry per chapter.
+    The PDF then stands alone (:func:`_finish_pdf`): its links to the book's
+    own pages go to their pages in the PDF, links to files of the build
+    (the chapters' notebooks, pages of the other PDF) are left out, blank
+    pages are dropped, and every page carries the build stamp and its page
+    number. Offline: nothing is fetched.
     """
     import tempfile
-
-    from pypdf import PdfReader, PdfWriter
-
-    from ..io import atomic_write
 
     root = Path.cwd() if root is None else Path(root)
     html = root / "_build" / "html"
@@ -148,31 +154,134 @@ def build_pdf(root: Path | None = None) -> int:
         print("make pdf: error: needs Chromium (on Debian: apt-get install chromium)",
               file=sys.stderr)
         return 2
-    writer = PdfWriter()
+    pages = book_pages(root)
+    stamp = _built_stamp(html / f"{pages[0]}.html")
     with tempfile.TemporaryDirectory() as tmp:
-        for k, page in enumerate(book_pages(root)):
+        printed = []
+        for k, page in enumerate(pages):
             source = html / f"{page}.html"
             if not source.exists():
                 print(f"make pdf: error: {source} is missing: rebuild the book", file=sys.stderr)
                 return 2
             target = Path(tmp) / f"{k:02d}.pdf"
-            command = [chromium, "--headless=new", "--no-sandbox", "--disable-gpu",
-                       "--no-pdf-header-footer", "--virtual-time-budget=20000",
-                       "--run-all-compositor-stages-before-draw",
-                       f"--print-to-pdf={target}", source.resolve().as_uri()]
-            done = subprocess.run(command, capture_output=True, text=True, timeout=300)
-            if done.returncode != 0 or not target.exists():
-                print(f"make pdf: error: Chromium could not print {page}: "
-                      f"{done.stderr.strip()[-300:]}", file=sys.stderr)
+            # ?print: the page opens its folds (book/_ext/print_style.py)
+            if not _chromium_print(chromium, source.resolve().as_uri() + "?print", target):
+                print(f"make pdf: error: Chromium could not print {page}", file=sys.stderr)
                 return 2
             title = re.search(r"<title>(.*?)</title>", source.read_text(errors="replace"), re.S)
             title = _unescape(title.group(1)).split(" — ")[0].strip() if title else page
             print(f"make pdf: {title}")
-            writer.append(PdfReader(str(target)), outline_item=title)
+            printed.append((page, title, target))
+        book = [p for p in printed if p[0] not in APPENDIX_PAGES]
+        appendix = [p for p in printed if p[0] in APPENDIX_PAGES]
         out = root / "_build" / "lra-book.pdf"
-        atomic_write(out, lambda path: writer.write(path))
-    print(f"the book as one PDF: {out}")
+        _finish_pdf(book, html, out, stamp, chromium, Path(tmp))
+        print(f"the book as one PDF: {out}")
+        if appendix:
+            api = root / "_build" / "lra-api.pdf"
+            _finish_pdf(appendix, html, api, stamp, chromium, Path(tmp))
+            print(f"its API reference: {api}")
     return 0
+
+
+def _chromium_print(chromium, url, target) -> bool:
+    command = [chromium, "--headless=new", "--no-sandbox", "--disable-gpu",
+               "--no-pdf-header-footer", "--virtual-time-budget=20000",
+               "--run-all-compositor-stages-before-draw", f"--print-to-pdf={target}", url]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    return done.returncode == 0 and Path(target).exists()
+
+
+def _built_stamp(page: Path) -> str:
+    """The build stamp of a built page (its footer's ``lra-stamp``)."""
+    found = re.search(r'<p class="lra-stamp">(.*?)</p>', page.read_text(errors="replace"), re.S)
+    return _unescape(re.sub(r"<[^>]+>", "", found.group(1))).strip() if found else ""
+
+
+def _blank(page) -> bool:
+    """A page with no text and no image."""
+    if (page.extract_text() or "").strip():
+        return False
+    resources = page.get("/Resources") or {}
+    xobjects = resources.get("/XObject") if hasattr(resources, "get") else None
+    return not xobjects
+
+
+def _finish_pdf(printed, html: Path, out: Path, stamp: str, chromium, tmp: Path) -> None:
+    """Join printed pages into one PDF that stands alone (see :func:`build_pdf`)."""
+    from urllib.parse import unquote, urlparse
+
+    from pypdf import PdfReader, PdfWriter
+    from pypdf.generic import ArrayObject, DictionaryObject, NameObject
+
+    from ..io import atomic_write
+
+    writer = PdfWriter()
+    first = {}
+    for page, title, path in printed:
+        reader = PdfReader(str(path))
+        kept = [p for p in reader.pages if not _blank(p)]
+        first[page] = len(writer.pages)
+        for p in kept:
+            writer.add_page(p)
+        writer.add_outline_item(title, first[page])
+    html_root = html.resolve()
+    for page in writer.pages:
+        annots = page.get("/Annots")
+        if annots is None:
+            continue
+        keep = ArrayObject()
+        for ref in annots:
+            annot = ref.get_object()
+            action = annot.get("/A")
+            uri = str(action.get_object().get("/URI", "")) if action is not None else ""
+            if not uri.startswith("file:"):
+                keep.append(ref)                  # external (https) or internal already
+                continue
+            target = Path(unquote(urlparse(uri).path))
+            try:
+                name = target.resolve().relative_to(html_root).with_suffix("").as_posix()
+            except ValueError:
+                name = None
+            if name in first:
+                annot[NameObject("/A")] = DictionaryObject({
+                    NameObject("/S"): NameObject("/GoTo"),
+                    NameObject("/D"): ArrayObject([writer.pages[first[name]].indirect_reference,
+                                                   NameObject("/Fit")])})
+                keep.append(ref)
+            # else: a file of the build (a notebook, a page of the other PDF): no link
+        page[NameObject("/Annots")] = keep
+    _stamp_pages(writer, stamp, chromium, tmp / f"{out.stem}-overlay")
+    atomic_write(out, lambda path: writer.write(path))
+
+
+def _stamp_pages(writer, stamp: str, chromium, base: Path) -> None:
+    """Put the build stamp and 'page k of n' at the foot of every page."""
+    import html as html_text
+
+    from pypdf import PdfReader
+
+    n = len(writer.pages)
+    box = writer.pages[0].mediabox
+    width, height = float(box.width), float(box.height)
+    sheets = "".join(
+        f'<div class="sheet"><p>{html_text.escape(stamp)}</p><p class="n">page {k + 1} of '
+        f'{n}</p></div>' for k in range(n))
+    base.with_suffix(".html").write_text(
+        "<!doctype html><meta charset='utf-8'><style>"
+        f"@page {{ size: {width}pt {height}pt; margin: 0 }} "
+        "html, body { margin: 0; } "
+        f".sheet {{ width: {width}pt; height: {height}pt; position: relative; "
+        "page-break-after: always; overflow: hidden; } "
+        ".sheet p { position: absolute; bottom: 10pt; margin: 0; font: 6.5pt sans-serif; "
+        "color: #555; } .sheet p:first-child { left: 36pt; right: 110pt; } "
+        ".sheet p.n { right: 36pt; }</style>" + sheets)
+    overlay = base.with_suffix(".pdf")
+    if not _chromium_print(chromium, base.with_suffix(".html").resolve().as_uri(), overlay):
+        raise RuntimeError("Chromium could not print the page numbers")
+    sheets = PdfReader(str(overlay)).pages
+    for k, page in enumerate(writer.pages):
+        page.merge_page(sheets[k])
 
 
 def _unescape(text: str) -> str:

@@ -176,6 +176,8 @@ def _main(argv=None) -> int:
                 # every value the result used, SI: enough to reproduce it
                 result.setdefault("params", setup.params_json())
             print(json.dumps({**result, "warnings": notes}, allow_nan=False))
+        elif hasattr(command, "human"):
+            command.human(result)            # a command's own table
         else:
             print_human(result)
         sys.stdout.flush()

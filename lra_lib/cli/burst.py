@@ -38,7 +38,7 @@ def run(args, setup):
     from ..io import suffixed
     from ..perception import THRESHOLD_RANGE_HZ, describe, threshold_displacement
 
-    model = driven(args, setup)
+    model = driven(args, setup, "sine" if args.kind == "burst" else "pulse")
     system, f, amplitude = model.system, model.frequency, model.amplitude
     if args.brake < 0:
         raise UsageError(f"--brake must be >= 0 cycles, got {args.brake:g}")

@@ -143,14 +143,32 @@ def add_common(parser, network=True, actuator=True, zeta=True):
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
+#: What each drive option's number is. A datasheet rates an LRA's drive in
+#: V rms, so ``--voltage`` is the sine's rms (its peak is sqrt(2) times it);
+#: the draft's force and a current are amplitudes (peaks).
+DRIVE_MEANINGS = {"force": "amplitude (peak) [N]", "current": "amplitude (peak) [A]",
+                  "voltage": "rms, as a datasheet rates it [V rms; the peak is 1.414 times "
+                             "it; a rectangular pulse's level is the number itself]"}
+
+
+def _default_text(default):
+    name, value = default
+    if name == "voltage":
+        return f"{value:g} V rms"
+    return f"{value:g} {DRIVE_UNITS[name]} ({name} amplitude)"
+
+
 def add_drive(parser, default):
     group = parser.add_mutually_exclusive_group()
     for name, unit in DRIVE_UNITS.items():
-        group.add_argument(f"--{name}", type=positive, metavar=unit,
-                           help=f"drive with a {name} of this amplitude [{unit}]"
-                                + (f" (default: {default[1]:g} {DRIVE_UNITS[default[0]]} of "
-                                   f"{default[0]}; a network file's own drive, 1 V with a "
-                                   f"coil)" if name == default[0] else ""))
+        group.add_argument(f"--{name}", type=positive,
+                           metavar=f"{unit}_RMS" if name == "voltage" else unit,
+                           help=f"drive with a {name}: its {DRIVE_MEANINGS[name]}"
+                                + (f" (default: {_default_text(default)}; a network file's "
+                                   f"own drive, 1 V rms with a coil)"
+                                   if name == default[0] else ""))
+    group.add_argument("--voltage-peak", type=positive, metavar="V",
+                       help="drive with a voltage of this amplitude (peak) [V]")
     parser.set_defaults(drive_default=default)
 
 
@@ -159,42 +177,58 @@ def add_drive(parser, default):
 AMPLITUDE_RANGE = (1e-150, 1e150)
 
 
-def drive_of(args, setup=None):
+def drive_of(args, setup=None, waveform: str = "sine"):
     """The drive chosen on the command line: (name, amplitude).
 
-    Without a drive option: the command's default for a shipped network, and
-    a network file's own drive (a voltage with a coil) at amplitude 1.
+    ``--voltage`` is the sine's rms (the amplitude returned is its peak,
+    sqrt(2) times it; for ``waveform="pulse"`` the pulse's level is the
+    number given); ``--voltage-peak``, ``--force`` and ``--current`` are
+    amplitudes. Without a drive option: the command's default for a shipped
+    network, and a network file's own drive (a voltage with a coil) at 1 V
+    rms or 1 of its unit.
 
     Raises
     ------
     UsageError
         For an amplitude whose square over- or underflows double precision.
     """
-    for name in DRIVE_UNITS:
-        value = getattr(args, name, None)
+    rms = math.sqrt(2.0) if waveform == "sine" else 1.0
+    for option in (*DRIVE_UNITS, "voltage_peak"):
+        value = getattr(args, option, None)
         if value is not None:
+            name = "voltage" if option == "voltage_peak" else option
             low, high = AMPLITUDE_RANGE
             if not low <= value <= high:
-                raise UsageError(f"--{name} {value:g} {DRIVE_UNITS[name]}: its powers (the "
+                flag = option.replace("_", "-")
+                raise UsageError(f"--{flag} {value:g} {DRIVE_UNITS[name]}: its powers (the "
                                  f"amplitude squared) {'under' if value < low else 'over'}flow "
                                  f"double precision; the model is linear: compute at 1 "
                                  f"{DRIVE_UNITS[name]} and scale powers by the amplitude "
                                  f"squared, displacements by the amplitude")
-            return name, value
+            return name, value * rms if option == "voltage" else value
     if setup is not None and setup.builder.source != "shipped":
-        return setup.builder.default_drive, 1.0
-    return args.drive_default
+        drive = setup.builder.default_drive
+        return drive, rms if drive == "voltage" else 1.0
+    name, value = args.drive_default
+    return name, value * rms if name == "voltage" else value
+
+
+def voltage_rms(system, amplitude, waveform: str = "sine"):
+    """The drive's rms voltage for a voltage-driven sine (else None). [V rms]"""
+    if system.input != "voltage" or waveform != "sine":
+        return None
+    return amplitude / math.sqrt(2.0)
 
 
 def add_frequency(parser):
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--ratio", type=positive,
-                       help="drive frequency as a multiple of the LRA's own f_n, the housing "
-                            "held fixed (default 1: at f_n, not at the coupled mode)")
+                       help="drive frequency as a multiple of the LRA's own f_n (its mass on "
+                            "its spring, the housing held fixed)")
     group.add_argument("--frequency", type=positive, help="drive frequency [Hz]")
     group.add_argument("--at-mode", action="store_true",
-                       help="drive at the LRA's mode in the coupled system (of the network "
-                            "with its force drive), as the book's numbers are")
+                       help="drive at the LRA's mode in the coupled system, as the book's "
+                            "numbers are (the default)")
 
 
 @dataclass(frozen=True)
@@ -206,29 +240,42 @@ class Driven:
     amplitude: float
     frequency: float
 
+    waveform: str = "sine"
+
     def header(self) -> dict:
-        """The first keys of a driven result: network, drive, amplitude, frequency."""
-        return {"network": self.network.name, "drive": self.system.input,
-                "amplitude": self.amplitude, "amplitude_unit": self.system.input_unit,
-                "frequency_hz": self.frequency}
+        """The first keys of a driven result: network, drive, amplitude (its peak, and
+        for a voltage sine its rms), frequency."""
+        out = {"network": self.network.name, "drive": self.system.input,
+               "amplitude": self.amplitude, "amplitude_unit": self.system.input_unit}
+        rms = voltage_rms(self.system, self.amplitude, self.waveform)
+        if rms is not None:
+            out["voltage_rms_v"] = rms
+        out["frequency_hz"] = self.frequency
+        return out
 
 
-def driven(args, setup) -> Driven:
+def driven(args, setup, waveform: str = "sine") -> Driven:
     """The network with the command line's drive, and the drive's frequency."""
-    drive, amplitude = drive_of(args, setup)
+    drive, amplitude = drive_of(args, setup, waveform)
     net = setup.network(drive)
-    return Driven(net, net.system(), amplitude, frequency_of(args, setup))
+    return Driven(net, net.system(), amplitude, frequency_of(args, setup), waveform)
 
 
 def frequency_of(args, setup) -> float:
-    """The drive frequency the options name. [Hz]"""
+    """The drive frequency the options name: ``--frequency``, ``--ratio`` times
+    f_n, or the LRA's mode in the coupled system (``--at-mode``, the default:
+    where the book's numbers are). [Hz]"""
     if args.frequency is not None:
         return args.frequency
-    if getattr(args, "at_mode", False):
-        from ..model import modes
+    if args.ratio is not None:
+        return args.ratio * float(setup.natural_frequency())
+    from ..model import modes
 
+    try:
         return modes(setup.system("force")).lra_frequency_hz
-    return (1.0 if args.ratio is None else args.ratio) * float(setup.natural_frequency())
+    except ValueError as exc:
+        raise UsageError(f"{exc}; to drive at a frequency of your own, give --frequency HZ "
+                         f"or --ratio R (times f_n)") from None
 
 
 # ----------------------------------------------------------------------- the model
@@ -289,6 +336,11 @@ def deprecated_options(args, network=None):
             raise UsageError(f"lra {args.command} {what}; leave out --network")
         notes.append(f"--network is deprecated for lra {args.command} and does nothing here "
                      f"(it runs the {fixed} network): leave it out")
+    for name in (*DRIVE_UNITS, "voltage_peak"):
+        if getattr(args, f"deprecated_{name}", None) is not None:
+            notes.append(f"lra {args.command} --{name.replace('_', '-')} is deprecated: its "
+                         f"results do not depend on the amplitude; use --drive "
+                         f"{'voltage' if name == 'voltage_peak' else name}")
     if getattr(args, "deprecated_actuator", None) is not None:
         notes.append(f"--actuator is deprecated for lra {args.command}: "
                      + ("use --case g1040003d" if args.command == "sensitivity"
@@ -368,12 +420,14 @@ def stroke_limit_json(system):
 class Progress:
     """Progress on stderr for work that takes more than two seconds: at most one line a second."""
 
-    def __init__(self, what):
-        self.what, self.start, self.shown = what, time.perf_counter(), 0.0
+    def __init__(self, what, unit="blocks"):
+        self.what, self.unit = what, unit
+        self.start, self.shown = time.perf_counter(), 0.0
 
     def __call__(self, done, total):
         now = time.perf_counter() - self.start
         if now < 2.0 or (now - self.shown < 1.0 and done < total):
             return
         self.shown = now
-        say(f"{self.what}: {100 * done / total:.0f} % ({done}/{total} blocks), {now:.0f} s")
+        say(f"{self.what}: {100 * done / total:.0f} % ({done:,}/{total:,} {self.unit}), "
+            f"{now:.0f} s")

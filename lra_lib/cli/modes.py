@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 
-from .common import add_common, add_drive, drive_of
+import argparse
+
+from .common import DRIVE_UNITS, add_common
 
 HELP = "eigenvalues of the coupled model"
 
@@ -12,15 +14,34 @@ HELP = "eigenvalues of the coupled model"
 def add(sub):
     p = sub.add_parser("modes", help=HELP, description=HELP + ".")
     add_common(p)
-    add_drive(p, ("force", 1.0))
+    p.add_argument("--drive", choices=tuple(DRIVE_UNITS),
+                   help="what drives the actuator: its modes with a voltage include the "
+                        "coil's (default: force; a network file's own drive)")
+    for name in (*DRIVE_UNITS, "voltage-peak"):
+        # amplitudes do not change modes: accepted as before, with a deprecation note
+        p.add_argument(f"--{name}", dest=f"deprecated_{name.replace('-', '_')}",
+                       type=float, help=argparse.SUPPRESS)
     return p
+
+
+def drive_of(args, setup):
+    """The drive whose modes are asked for (a deprecated amplitude option names one;
+    :func:`~lra_lib.cli.common.deprecated_options` notes it)."""
+    given = [n for n in (*DRIVE_UNITS, "voltage_peak")
+             if getattr(args, f"deprecated_{n}", None) is not None]
+    if args.drive is not None:
+        return args.drive
+    if given:
+        return "voltage" if given[0] == "voltage_peak" else given[0]
+    if setup.builder.source != "shipped":
+        return setup.builder.default_drive
+    return "force"
 
 
 def run(args, setup):
     from ..model import modes
 
-    drive = drive_of(args, setup)[0]
-    net = setup.network(drive)
+    net = setup.network(drive_of(args, setup))
     system = net.system()
     m = modes(system)
     masses = {b.name: b.mass for b in net.bodies}

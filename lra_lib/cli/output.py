@@ -16,12 +16,14 @@ from ..io import UNIT_SUFFIXES
 from ..parameters import LRAParameters
 
 __all__ = ["split_unit", "human", "print_human", "jsonable", "first_not_finite",
-           "SHARE_KEYS"]
+           "parameter_unit", "parameter_text", "SHARE_KEYS"]
 
 #: JSON key suffix -> unit: the library's table, and the datasheet's rms units.
 SUFFIX_UNITS = {suffix: unit for unit, suffix in UNIT_SUFFIXES.items() if suffix}
 SUFFIX_UNITS.update({"_m_s2": "m/s²", "_arms": "A rms", "_grms": "G rms", "_bytes": "B",
                      "_percent": "%", "seconds": "s"})
+#: Standard gravity, for accelerations in g. [m/s²]
+STANDARD_GRAVITY = 9.80665
 #: Keys that are shares of one energy in another: printed in percent.
 SHARE_KEYS = ("ee", "supply_to_skin_efficiency", "supply_to_mechanical_efficiency")
 
@@ -49,9 +51,29 @@ def human(key, value):
         return name, f"{value:.4g}\u00a0%"
     if unit == "A rms":
         return name, eng(value, "A", 4) + " rms"
-    if " " in unit.partition("/")[0] or unit in ("rad", "B"):
+    if unit == "rad":
+        return name, f"{math.degrees(value):.1f}°"
+    if unit == "m/s²":
+        return name, f"{value:.4g}\u00a0m/s² ({value / STANDARD_GRAVITY:.3g}\u00a0g)"
+    if " " in unit.partition("/")[0] or unit == "B":
         return name, f"{value:.4g}\u00a0{unit}"
     return name, eng(value, unit, 5 if unit == "Hz" else 4)
+
+
+def _human_rows(result):
+    """The result's scalar rows as printed: the amplitude with its unit (peak) in
+    one row, and no row that repeats another or is below what the figures can
+    resolve (a steady state's residual, checked by the command)."""
+    skip = {"amplitude_unit", "residual_power_w"}
+    if "supply_energy_j" in result and result.get("input_energy_j") == result["supply_energy_j"]:
+        skip.add("input_energy_j")
+    for key, value in result.items():
+        if key in skip:
+            continue
+        if key == "amplitude" and "amplitude_unit" in result and isinstance(value, (int, float)):
+            yield key, eng(value, result["amplitude_unit"], 4) + " peak"
+            continue
+        yield key, value
 
 
 def _table(rows):
@@ -60,7 +82,18 @@ def _table(rows):
     return [f"{a.ljust(width)}  {b}" for a, b in rows]
 
 
-def _parameter_unit(name):
+def parameter_text(name, value):
+    """A parameter's value scaled for people: 5 g, 40 µH, 500 µm, 0.01."""
+    unit = parameter_unit(name)
+    if not unit or not isinstance(value, (int, float)) or isinstance(value, bool):
+        return f"{value:g}" if isinstance(value, (int, float)) else str(value)
+    if unit == "kg" and abs(value) < 1:
+        return eng(1e3 * value, "g", 4)
+    return eng(value, unit, 4)
+
+
+def parameter_unit(name):
+    """The unit of a shipped parameter or of an element's value ``NAME.FIELD``, as printed."""
     if name in LRAParameters.field_names():
         unit = LRAParameters.describe(name)["unit"]
     else:
@@ -81,8 +114,10 @@ def print_human(result, indent=""):
             print(indent + line)
         scalars.clear()
 
-    for key, value in result.items():
-        if isinstance(value, list) and value and isinstance(value[0], dict):
+    for key, value in _human_rows(result):
+        if isinstance(value, str) and key == "amplitude":
+            scalars.append((key, value))
+        elif isinstance(value, list) and value and isinstance(value[0], dict):
             flush()
             print(f"{indent}{key}:")
             columns = list(value[0])
@@ -95,8 +130,9 @@ def print_human(result, indent=""):
         elif key == "params" and isinstance(value, dict):
             flush()
             print(f"{indent}{key}:")
-            rows = [(name, f"{v:g}\u00a0{_parameter_unit(name)}".rstrip("\u00a0"))
-                    for name, v in value.items()]
+            shown = {split_unit(k)[0] for k in result}
+            rows = [(name, parameter_text(name, v)) for name, v in value.items()
+                    if name not in shown]
             for line in _table(rows):
                 print(indent + "  " + line)
         elif isinstance(value, dict) and value:

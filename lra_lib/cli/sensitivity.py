@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import add_common, count, say
+from .common import Progress, add_common, count, say
 
 HELP = "Sobol' indices of ee, supply-to-skin efficiency and click energy"
 #: The cases (:data:`lra_lib.sensitivity.CASES`; a test keeps them equal).
@@ -25,7 +25,8 @@ def add(sub):
 def run(args, setup):
     from ..sensitivity import sobol_indices
 
-    ds = sobol_indices(args.case, args.n, setup.params, args.seed, progress=say)
+    ds = sobol_indices(args.case, args.n, setup.params, args.seed, progress=say,
+                       report=Progress(f"sensitivity {args.case}", "points"))
     indices = {}
     for output in ds.output.values:
         row = ds.sel(output=output)
@@ -39,3 +40,35 @@ def run(args, setup):
             "outputs": list(map(str, ds.output.values)), "ranges": ranges,
             "indices": indices, "of": "log10 of each output",
             "sources": ds.attrs["sources"]}
+
+
+def human(result) -> None:
+    """The indices as a table (one row per output and parameter, with their 95 %
+    confidence half-widths) under the ranges, each in its parameter's unit."""
+    from .output import parameter_unit
+
+    print(f"Sobol' indices of the log10 of each output: case {result['case']}, "
+          f"n = {result['n']} ({result['evaluations']:,} evaluations)")
+    print("ranges sampled:")
+    names = list(result["ranges"])
+    width = max(len(n) for n in names)
+    for name, (low, high) in result["ranges"].items():
+        unit = parameter_unit(name)
+        text = f"{low:g} to {high:g}" + (f" {unit}" if unit else "")
+        print(f"  {name.ljust(width)}  {text}")
+    print("indices (S1 first-order, ST total; ± the 95 % confidence half-width):")
+    head = f"  {'output'.ljust(26)}{'parameter'.ljust(width + 2)}{'S1'.rjust(14)}" \
+           f"{'ST'.rjust(16)}"
+    print(head)
+    for output in result["outputs"]:
+        rows = sorted(result["indices"][output].items(), key=lambda kv: -kv[1]["ST"])
+        for k, (name, v) in enumerate(rows):
+            label = output if k == 0 else ""
+            s1 = f"{v['S1']:.2f} ± {v['S1_conf']:.2f}"
+            st = f"{v['ST']:.2f} ± {v['ST_conf']:.2f}"
+            print(f"  {label.ljust(26)}{name.ljust(width + 2)}{s1.rjust(14)}{st.rjust(16)}")
+    print("sources of the ranges:")
+    import re
+
+    for source in re.split(r"; (?=[a-z_0-9]+: )", result["sources"]):
+        print(f"  {source}")

@@ -36,7 +36,7 @@ def run(args, setup):
     from ..ledger import energy_ledger
     from ..simulate import simulate
 
-    model = driven(args, setup)
+    model = driven(args, setup, args.waveform)
     system, f, amplitude = model.system, model.frequency, model.amplitude
     t = time_grid(args.cycles / float(setup.natural_frequency()), args.dt)
     traj = simulate(system, t, make_drive(args.waveform, t, f, amplitude))

@@ -76,7 +76,7 @@ def run(args, setup):
     from ..sweep import draft_study, sweep
 
     check_writable(args.out, DATASET_FORMATS)
-    drive, amplitude = drive_of(args, setup)
+    drive, amplitude = drive_of(args, setup, getattr(args, "waveform", None) or "sine")
     progress = Progress("sweep")
     t0 = time.perf_counter()
     if args.range and not args.sample:
