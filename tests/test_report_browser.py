@@ -207,7 +207,7 @@ def test_the_pdf_has_every_chapter():
         pytest.skip("the PDF is not built (make pdf)")
     from pypdf import PdfReader
 
-    from lra_lib.study import book_pages
+    from lra_lib.book.build import book_pages
     reader = PdfReader(str(PDF))
     titles = [item.title for item in reader.outline]
     from lra_lib.book.build import APPENDIX_PAGES
