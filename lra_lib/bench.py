@@ -166,6 +166,26 @@ def six_parameter_grid(points: int, params: LRAParameters) -> dict:
             "ratio": np.linspace(0.9, 1.1, last)}
 
 
+def _peak_resident_bytes() -> float:
+    """This process's peak resident memory. [B]
+
+    ``VmHWM`` of ``/proc/self/status``: the high-water mark of this program's
+    own memory. ``getrusage``'s ``ru_maxrss`` would not do: Linux keeps it
+    across ``exec``, so a benchmark started from a large process would report
+    its parent's peak.
+    """
+    import resource
+
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return float(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+
+
 def large_grid(points: int = 10**8, memory_limit: float = 2**30) -> dict:
     """The largest supply-to-skin efficiency over a six-parameter grid, never held whole.
 
@@ -173,8 +193,6 @@ def large_grid(points: int = 10**8, memory_limit: float = 2**30) -> dict:
     ``compute=False``) and reduced block by block. Run it in a process of its
     own to measure its peak resident memory (:func:`run_sweep_bench` does).
     """
-    import resource
-
     from .sweep import sweep
 
     params = LRAParameters()
@@ -188,7 +206,7 @@ def large_grid(points: int = 10**8, memory_limit: float = 2**30) -> dict:
     n = int(np.prod([len(v) for v in grid.values()]))
     return {"points": n, "dims": {k: len(v) for k, v in grid.items()}, "seconds": seconds,
             "points_per_s": n / seconds, "best_supply_to_skin_efficiency": best,
-            "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+            "peak_rss_bytes": _peak_resident_bytes(),
             "memory_limit_bytes": float(memory_limit)}
 
 

@@ -425,3 +425,18 @@ def test_every_evaluator_returns_what_it_declares():
             values = ev.evaluate(system, np.asarray(151.0))
             declared = set(ev.variables(system)) - {"exceeds_stroke_limit"}
             assert set(values) == declared, (name, type(ev).__name__)
+
+
+def test_a_benchmark_process_reports_its_own_peak_memory():
+    """The large grid runs in a process of its own, started from the benchmark's:
+    its peak resident memory is its own, not the parent's (getrusage's
+    ru_maxrss survives exec on Linux)."""
+    import subprocess
+    import sys
+
+    ballast = np.ones(40_000_000)               # 320 MB resident in this process
+    code = "from lra_lib.bench import _peak_resident_bytes; print(_peak_resident_bytes())"
+    child = float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                 check=True).stdout)
+    assert ballast.sum() == 40_000_000
+    assert 10e6 < child < 250e6
