@@ -318,7 +318,10 @@ class EventEvaluator:
     def variables(self, system) -> dict:
         return {
             "input_energy": Variable("energy from the sources over the event", "J", 2),
-            "peak_envelope": Variable("peak of the skin's vibration envelope", "m", 1),
+            "peak_envelope": Variable("perceived displacement: peak of the vibration envelope "
+                                      "of the surface the finger touches", "m", 1),
+            "peak_perceived_displacement": Variable("peak displacement of the surface the "
+                                                    "finger touches", "m", 1),
             "peak_skin_displacement": Variable("peak skin displacement", "m", 1),
             "peak_skin_velocity": Variable("peak skin velocity", "m/s", 1),
             "peak_stroke": Variable("peak stroke |x_moving - x_housing|", "m", 1),

@@ -44,10 +44,16 @@ class HapticEvent:
         Energy that the balance's sources delivered: the supply's for a
         current or voltage drive, the actuator's work for a force drive. [J]
     peak_skin_displacement, peak_skin_velocity : float
-        Largest ``|x|`` and ``|v|`` of the skin. [m, m/s]
+        Largest ``|x|`` and ``|v|`` of the skin's body (the draft's lumped skin
+        mass x3; the case for the Kelvin–Voigt skin). [m, m/s]
     peak_envelope : float
-        Largest value of the skin's vibration envelope (the slow settling of
-        the case on the skin left out). [m]
+        The perceived displacement: the largest value of the vibration
+        envelope of the surface the finger touches (the case of a phone;
+        ``roles.perceived_displacement``), the slow settling of the case on
+        the skin left out. Detection thresholds are measured on the contactor
+        or the grasped object, so this is what they are compared with. [m]
+    peak_perceived_displacement : float
+        Largest ``|x|`` of the surface the finger touches. [m]
     peak_stroke : float
         Largest ``|x_moving - x_housing|``. [m]
     exceeds_stroke_limit : bool
@@ -60,7 +66,8 @@ class HapticEvent:
     drive_end : float
         When the drive ends. [s]
     t, envelope : ndarray
-        The time grid and the skin displacement's envelope. [s, m]
+        The time grid and the envelope of the touched surface's
+        displacement. [s, m]
     """
 
     flows: dict
@@ -75,13 +82,15 @@ class HapticEvent:
     drive_end: float
     t: np.ndarray
     envelope: np.ndarray
+    peak_perceived_displacement: float = np.nan
 
     def scaled_to_peak(self, displacement: float) -> float:
-        """Input energy of the same event scaled to a peak skin displacement. [J]
+        """Input energy of the same event scaled to a peak displacement of the
+        touched surface (its raw peak, slow settling included). [J]
 
         The model is linear: every energy scales with the drive squared.
         """
-        return self.input_energy * (displacement / self.peak_skin_displacement) ** 2
+        return self.input_energy * (displacement / self.peak_perceived_displacement) ** 2
 
     def scaled_to_envelope(self, displacement: float) -> float:
         """Input energy of the same event scaled to a peak vibration envelope. [J]"""
@@ -163,9 +172,9 @@ def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> Hapti
     """
     system = traj.system
     skin, skin_v = _skin_signals(system)
+    touched = system.roles.perceived_displacement
     led = energy_ledger(traj, window=1.0)
-    x = traj[skin]
-    envelope = vibration_envelope(x, traj.dt, frequency)
+    envelope = vibration_envelope(traj[touched], traj.dt, frequency)
     top = envelope.max()
     t = traj.t
     above10, above90 = envelope >= 0.1 * top, envelope >= 0.9 * top
@@ -178,7 +187,8 @@ def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> Hapti
         peak_envelope=float(top), peak_stroke=stroke,
         exceeds_stroke_limit=bool(exceeds_stroke_limit(system, stroke)),
         rise_time=float(rise), decay_time=float(max(last10 - drive_end, 0.0)),
-        drive_end=float(drive_end), t=t, envelope=envelope)
+        drive_end=float(drive_end), t=t, envelope=envelope,
+        peak_perceived_displacement=peak(traj, touched))
 
 
 def _skin_signals(system):
@@ -264,7 +274,7 @@ def haptic_event(system: LinearSystem, frequency: float, kind: str = "burst",
                            kind=kind, flows="all", record=True)
     one = {k: float(np.asarray(getattr(events, k))) for k in (
         "input_energy", "peak_skin_displacement", "peak_skin_velocity", "peak_envelope",
-        "peak_stroke", "rise_time", "decay_time", "drive_end")}
+        "peak_stroke", "rise_time", "decay_time", "drive_end", "peak_perceived_displacement")}
     return HapticEvent(flows={k: float(np.asarray(v)) for k, v in events.flows.items()},
                        exceeds_stroke_limit=bool(events.exceeds_stroke_limit),
                        t=events.t, envelope=events.envelope, **one)
@@ -280,10 +290,12 @@ class HapticEvents:
         Energy the balance's sources delivered over the event (the supply's,
         or the actuator's work for a force drive), exact. [J]
     peak_envelope : ndarray
-        Largest value of the skin's vibration envelope. [m]
-    peak_skin_displacement, peak_skin_velocity, peak_stroke : ndarray
-        Largest ``|x|`` and ``|v|`` of the skin and ``|x_moving - x_housing|``,
-        the sampled peak refined by a parabola. [m, m/s, m]
+        The perceived displacement: the largest value of the vibration
+        envelope of the surface the finger touches (:class:`HapticEvent`). [m]
+    peak_skin_displacement, peak_skin_velocity, peak_perceived_displacement, peak_stroke : ndarray
+        Largest ``|x|`` and ``|v|`` of the skin's body, ``|x|`` of the touched
+        surface and ``|x_moving - x_housing|``, the sampled peak refined by a
+        parabola. [m, m/s, m, m]
     exceeds_stroke_limit : ndarray of bool
     rise_time, decay_time : ndarray
         As :class:`HapticEvent`'s. [s]
@@ -296,7 +308,7 @@ class HapticEvents:
         (``flows="all"``). [J]
     t, envelope : ndarray, optional
         For a single event recorded (``record=True``): the sample times and
-        the skin displacement's envelope. [s, m]
+        the envelope of the touched surface's displacement. [s, m]
     """
 
     input_energy: np.ndarray
@@ -312,6 +324,7 @@ class HapticEvents:
     flows: dict | None = None
     t: np.ndarray | None = None
     envelope: np.ndarray | None = None
+    peak_perceived_displacement: np.ndarray | None = None
 
     def scaled_to_envelope(self, displacement) -> np.ndarray:
         """Input energy of each event scaled to a peak vibration envelope. [J]"""
@@ -606,7 +619,7 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record,
     q_w = system.flow_matrices(names)
     q_w = np.broadcast_to(q_w, shape + q_w.shape[-3:]).reshape((-1,) + q_w.shape[-3:])[idx]
     skin, skin_v = _skin_signals(system)
-    c_w = system.signal_vectors([skin, "stroke", skin_v])
+    c_w = system.signal_vectors([system.roles.perceived_displacement, "stroke", skin_v, skin])
     c_w = np.broadcast_to(c_w, shape + c_w.shape[-2:]).reshape((-1,) + c_w.shape[-2:])[idx]
     z = np.zeros((count, n + 2))
     z[:, n + 1] = 1.0                                  # sin(0) = 0, cos(0) = 1
@@ -655,9 +668,12 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record,
     rest = _input_map(n, count, omega, 0.0, 0.0)       # the drive off: the states only
     records.append(np.einsum("ekz,ez->ek", c_w @ rest, z)[:, None])
     offsets.append(np.array([start]))
-    rec = np.concatenate(records, axis=-2)             # (events, samples, [skin, stroke, v])
+    rec = np.concatenate(records, axis=-2)   # (events, samples, [touched, stroke, v, skin])
     t = np.concatenate(offsets)[None, :] * dt[:, None]
     x, stroke, v = rec[..., 0], rec[..., 1], rec[..., 2]
+    peak_touched = _interpolated_peak(x)
+    peak_skin = peak_touched if skin == system.roles.perceived_displacement else \
+        _interpolated_peak(rec[..., 3])
     kept = t <= record_end[:, None] * (1 + 1e-12)
     x = np.where(kept, x, 0.0)
     last = kept.sum(axis=-1) - 1
@@ -674,7 +690,7 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record,
                end_envelope=np.take_along_axis(
                    env, np.maximum(last[:, None] - np.arange(spp)[None, :], 0), axis=-1
                ).max(axis=-1),
-               peak_skin_displacement=_interpolated_peak(x),
+               peak_skin_displacement=peak_skin, peak_perceived_displacement=peak_touched,
                peak_skin_velocity=_interpolated_peak(v), peak_stroke=_interpolated_peak(stroke),
                rise_time=rise, decay_time=np.maximum(last10 - drive_end, 0.0),
                drive_end=drive_end)

@@ -38,6 +38,9 @@ skin's::
     flow = "skin_damper"           # or a list of dampers
     body = "case"                  # optional: the skin's body (default: the
                                    # flow's first body)
+    touched = "case"               # optional: the body the finger touches,
+                                   # compared with perception thresholds
+                                   # (default: the skin_input connection's body)
 
     [[connections]]                # optional: a power counted at a place
     name = "skin_input"
@@ -72,7 +75,7 @@ _KEYS = {
     "dampers": {"name", "between", "b", "description"},
     "actuator": {"between", "stroke_limit"},
     "coil": {"r_e", "l_e", "bl"},
-    "skin": {"flow", "body"},
+    "skin": {"flow", "body", "touched"},
     "connections": {"name", "body", "elements", "description"},
 }
 
@@ -218,7 +221,7 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
                   for k, u in (("r_e", "ohm"), ("l_e", "H"), ("bl", "N/A"))}
         coil = _make(at, "[coil]", lambda: Coil(values["r_e"], values["l_e"], values["bl"]))
 
-    skin, skin_body = (), None
+    skin, skin_body, touched = (), None, None
     raw_skin = _table(at, doc, "skin", required=False)
     if raw_skin:
         _keys(at, "[skin]", raw_skin, _KEYS["skin"])
@@ -234,6 +237,9 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
         skin_body = _text(at, "[skin]", raw_skin, "body", elements[skin[0]].a)
         if skin_body not in names:
             raise at.error("[skin]", f"body: {skin_body!r} is not a body")
+        touched = _text(at, "[skin]", raw_skin, "touched", None)
+        if touched is not None and touched not in names:
+            raise at.error("[skin]", f"touched: {touched!r} is not a body")
 
     connections = []
     for k, item in enumerate(_list(at, doc, "connections")):
@@ -254,7 +260,7 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
     return _make(at, "", lambda: Network(
         name=name, bodies=tuple(bodies), actuator=actuator, springs=springs, dampers=dampers,
         coil=coil, drive=drive, connections=tuple(connections), skin=skin,
-        skin_motion=skin_body, description=description))
+        skin_motion=skin_body, touched=touched, description=description))
 
 
 def _make(at, where, build):

@@ -249,6 +249,11 @@ class Network:
         empty for a model without skin.
     skin_motion : str, optional
         The body whose displacement is the skin's.
+    touched : str, optional
+        The body the finger touches, whose motion is compared with
+        perception thresholds (they are measured on the contactor or the
+        grasped object); by default the body of the ``skin_input``
+        connection (the case of a phone), else ``skin_motion``.
     description : str
 
     Raises
@@ -270,6 +275,7 @@ class Network:
     skin: tuple = ()
     skin_motion: str | None = None
     description: str = ""
+    touched: str | None = None
 
     def __post_init__(self):
         for attr in ("bodies", "springs", "dampers", "connections", "skin"):
@@ -306,6 +312,8 @@ class Network:
                 raise ValueError(f"skin names {name!r}, which is not a damper")
         if self.skin_motion is not None and self.skin_motion not in names:
             raise ValueError(f"skin_motion {self.skin_motion!r} is not a body")
+        if self.touched is not None and self.touched not in names:
+            raise ValueError(f"touched {self.touched!r} is not a body")
         attached = {e.name: e for e in self.springs + self.dampers}
         for c in self.connections:
             if c.body not in names:
@@ -316,6 +324,19 @@ class Network:
                                      f"damper attached to {c.body!r}")
         _unique(self.flow_names, "flow")
         _unique(self.signal_names, "signal")
+
+    @property
+    def touched_body(self) -> str | None:
+        """The body the finger touches: :attr:`touched`, or the ``skin_input``
+        connection's body, or the skin's body (None without skin)."""
+        if not self.skin:
+            return None
+        if self.touched is not None:
+            return self.touched
+        for c in self.connections:
+            if c.name == "skin_input":
+                return c.body
+        return self.skin_motion
 
     # -------------------------------------------------------------- variants
     def with_drive(self, drive: str) -> "Network":
@@ -642,7 +663,7 @@ class Network:
             b_m = sum((d.damping for d in self.dampers if {d.a, d.b} == {mv, hs}), 0.0)
             transducer = (coil.force_constant, coil.resistance, b_m)
         roles = Roles(moving=mv, housing=hs, skin=self.skin, skin_body=self.skin_motion,
-                      resonator=tuple(resonator),
+                      touched=self.touched_body, resonator=tuple(resonator),
                       stroke_limit=np.inf if limit is None else limit, transducer=transducer)
         drive = {"force": "force drive", "current": "current drive",
                  "voltage": "voltage drive"}[self.drive]

@@ -473,6 +473,10 @@ def plot_summary(curves: dict, axes=None):
         kw = dict(color=colours[k % 4], ls=styles[k % 4], label=f"ζ = {z:g}")
         axes[0].loglog(f, 100 * curves["ee"][z], **kw)
         axes[1].loglog(f, 100 * curves["supply_to_skin_efficiency"][z], **kw)
+        if "efficiency_limit" in curves:
+            # the transducer's ceiling: no load or frequency takes more to the skin
+            axes[1].axhline(100 * curves["efficiency_limit"][z], color=colours[k % 4],
+                            lw=0.8, ls=(0, (4, 2)), alpha=0.8)
         axes[2].loglog(fc, 1e6 * curves["click_energy"][z], marker="o", ms=2.5, **kw)
     titles = ("the actuator's work to the skin, ee", "the supply's energy to the skin",
               "a just-perceptible click")

@@ -56,8 +56,11 @@ class Roles:
         The loss flows the skin absorbs (what ``ee`` counts); empty for a
         model without skin (the ``jig``).
     skin_body : str or None
-        The body whose motion is compared with perception thresholds and
-        called the skin's displacement; None without skin.
+        The body whose motion is called the skin's displacement (the draft's
+        x3, the lumped skin mass); None without skin.
+    touched : str or None
+        The body the finger touches (the case of a phone), whose motion is
+        compared with perception thresholds; None without skin.
     resonator : tuple of str
         The stores of the actuator's own mass and spring (what recognises
         its mode).
@@ -76,6 +79,7 @@ class Roles:
     skin: tuple = ()
     skin_body: str | None = None
     resonator: tuple = ()
+    touched: str | None = None
     stroke_limit: object = np.inf
     transducer: tuple | None = None
 
@@ -113,6 +117,13 @@ class Roles:
     def skin_velocity(self) -> str:
         """The signal of the skin's velocity. Raises ValueError without skin."""
         return self.velocity(self._skin())
+
+    @property
+    def perceived_displacement(self) -> str:
+        """The signal of the touched surface's displacement, the one compared with
+        perception thresholds. Raises ValueError without skin."""
+        self._skin()
+        return self.displacement(self.touched or self.skin_body)
 
     @property
     def moving_displacement(self) -> str:

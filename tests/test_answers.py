@@ -96,3 +96,13 @@ def test_detuning_cost_is_least_at_the_mode_and_smaller_for_a_broader_resonance(
     assert np.all(narrow[[0, 1, 3, 4]] > 1) and np.all(narrow[[0, 4]] > 3 * broad[[0, 4]])
     with pytest.raises(ValueError, match="actuator"):
         detuning_cost(p, "ERM", 0.05)
+
+
+def test_the_fair_non_resonant_rival_keeps_the_lras_damper():
+    from lra_lib.book.answers import same_damper
+
+    p = LRAParameters()
+    for f_n in (50.0, 1.0):
+        q = same_damper(p, f_n)
+        assert q.f_n == f_n and q.b1 == pytest.approx(p.b1, rel=1e-12)
+        assert q.m1 == p.m1 and q.bl == p.bl and q.r_e == p.r_e

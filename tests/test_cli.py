@@ -350,3 +350,17 @@ def test_a_voltage_sweep_carries_its_rms(capsys, tmp_path):
                        2 * np.sqrt(2))
     assert float(ds["supply_power"].sel(zeta=0.05)) == pytest.approx(float(one["supply"]),
                                                                      rel=1e-12)
+
+
+@pytest.mark.parametrize("network, touched", [("draft", "x_case"), ("kelvin_voigt", "x_case"),
+                                              ("adapter", "x_adapter")])
+def test_burst_reports_what_the_finger_feels(capsys, network, touched):
+    """The perceived displacement is the envelope of the surface the finger touches;
+    the threshold is compared with it."""
+    out = run_json(capsys, "burst", "--network", network)
+    assert out["perceived_displacement_m"] == out["peak_envelope_m"]
+    assert out[f"{touched}_peak_m"] > 0.9 * out["perceived_displacement_m"]
+    assert out["perceptible"] == (out["perceived_displacement_m"] >= out["threshold_displacement_m"])
+    assert out["just_perceptible_energy_j"] == pytest.approx(
+        out["input_energy_j"] * (out["threshold_displacement_m"]
+                                 / out["perceived_displacement_m"]) ** 2, rel=1e-12)

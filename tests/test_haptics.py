@@ -69,8 +69,41 @@ def test_envelope_leaves_out_the_settling_of_the_case():
     # The envelope's peak is at most the raw peak; at zeta = 1 the slow
     # settling of the case on the skin makes the raw peak larger.
     e = haptic_event(voltage(LRAParameters(zeta=1.0)), 151.67, n_cycles=4)
-    assert e.peak_envelope < e.peak_skin_displacement
+    assert e.peak_envelope < e.peak_perceived_displacement
     assert e.scaled_to_envelope(1e-7) > e.scaled_to_peak(1e-7)
+
+
+@pytest.mark.parametrize("name", ["draft", "kelvin_voigt", "hand", "adapter"])
+def test_perception_is_read_on_the_surface_the_finger_touches(name):
+    """Thresholds are measured on the contactor or the grasped object: an event's
+    perceived displacement is the envelope of the touched surface (the case, or
+    the adapter that carries the skin), whatever the skin model behind it."""
+    system = networks.build(name, LRAParameters(), "voltage").system()
+    touched = "adapter" if name == "adapter" else "case"
+    assert system.roles.perceived_displacement == f"x_{touched}"
+    f = modes(system).lra_frequency_hz
+    e = haptic_event(system, f, n_cycles=4)
+    oracle = sampled_event(system, f)
+    assert e.peak_envelope == pytest.approx(oracle.peak_envelope, rel=2e-3)
+    assert e.peak_perceived_displacement == pytest.approx(oracle.peak_perceived_displacement,
+                                                          rel=2e-3)
+    # an analytic envelope may top the raw peak by a fraction of a per cent
+    assert e.peak_envelope <= e.peak_perceived_displacement * 1.01
+    # the draft's lumped skin mass moves far less than the case it hangs on
+    if name == "draft":
+        assert e.peak_skin_displacement < 0.5 * e.peak_perceived_displacement
+
+
+def test_the_two_skins_click_on_the_same_variable():
+    """Read on the case, the two skins' just-perceptible clicks are within a few
+    per cent of each other (on the lumped skin mass they were 24 times apart)."""
+    p = LRAParameters()
+    clicks = []
+    for name in ("draft", "kelvin_voigt"):
+        system = networks.build(name, p, "voltage").system()
+        f = modes(system).lra_frequency_hz
+        clicks.append(haptic_event(system, f).scaled_to_envelope(1e-7))
+    assert clicks[0] == pytest.approx(clicks[1], rel=0.05)
 
 
 def test_stroke_flag():

@@ -232,3 +232,18 @@ def test_a_file_refuses_an_element_on_one_body_and_a_missing_coil(tmp_path, caps
     coilless.write_text(BASE.split("[coil]")[0] + "[skin]" + BASE.split("[skin]")[1])
     assert main(["steady", "--network", str(coilless), "--voltage", "1"]) == 2
     assert "network 'draft_file' has no coil" in capsys.readouterr().err
+
+
+def test_a_file_names_the_surface_the_finger_touches(tmp_path):
+    """[skin] touched = BODY: what perception thresholds are compared with; by
+    default the skin_input connection's body (the case)."""
+    text = DRAFT_FILE.read_text()
+    assert load_network(DRAFT_FILE).system().roles.perceived_displacement == "x_case"
+    path = tmp_path / "touched.toml"
+    path.write_text(text.replace('[skin]\nflow = "skin_damper"\nbody = "skin"',
+                                 '[skin]\nflow = "skin_damper"\nbody = "skin"\ntouched = "skin"'))
+    assert load_network(path).system().roles.perceived_displacement == "x_skin"
+    path.write_text(text.replace('[skin]\nflow = "skin_damper"\nbody = "skin"',
+                                 '[skin]\nflow = "skin_damper"\nbody = "skin"\ntouched = "hand"'))
+    with pytest.raises(ValueError, match="touched: 'hand' is not a body"):
+        load_network(path)

@@ -66,7 +66,8 @@ def test_bad_heatmaps(table):
 def test_network_sketch_names_every_element(name):
     net = networks.build(name)
     ax = draw_network(net)
-    texts = " ".join(t.get_text() for t in ax.texts)
+    # a long label wraps at its underscores to fit between two boxes
+    texts = " ".join(t.get_text().replace("\n", "_") for t in ax.texts)
     for element in net.bodies + net.springs + net.dampers:
         assert element.name in texts, element.name
     assert "-f" in texts and "+f" in texts

@@ -32,7 +32,7 @@ from ..perception import threshold_displacement
 from ..sensitivity import FACTORS
 from ..steady import steady_state
 
-__all__ = ["Number", "HEADLINE_KEYS", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
+__all__ = ["Number", "HEADLINE_KEYS", "same_damper", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
            "CLICK_BAND", "SUMMARY_ZETAS"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
@@ -125,7 +125,8 @@ def _efficiency_numbers(p, f_mode):
     ee_band = metrics.ee(band)
     return {
         "ee_resonant": Number(float(metrics.ee(res)), "-",
-                              f"ee at the mode, ζ = {ZETA_RESONANT:g}", "q2_energy_flows",
+                              f"ee at the mode, ζ = {ZETA_RESONANT:g}, the draft's skin",
+                              "q2_energy_flows",
                               100.0, "%", ".3f"),
         "ee_damped": Number(float(metrics.ee(damp)), "-",
                             f"ee at the mode, ζ = {ZETA_DAMPED:g}", "q2_energy_flows",
@@ -143,11 +144,21 @@ def _efficiency_numbers(p, f_mode):
     }
 
 
+def same_damper(params: LRAParameters, f_n: float) -> LRAParameters:
+    """The same LRA with its resonance moved to ``f_n`` and its mechanical damper
+    B1 = 2 zeta sqrt(K1 M1) kept: the fair non-resonant comparison (a wideband
+    voice-coil actuator when f_n is far below the band). [-]"""
+    return params.replace(f_n=float(f_n), zeta=params.zeta * params.f_n / float(f_n))
+
+
 def _supply_numbers(p, f_mode):
     res_v = steady_state(_draft(p.replace(zeta=ZETA_RESONANT), "voltage"), f_mode)
     damp_v = steady_state(_draft(p.replace(zeta=ZETA_DAMPED), "voltage"), f_mode)
-    low_loss_v = steady_state(_draft(p.replace(zeta=ZETA_RESONANT, f_n=50.0), "voltage"),
-                              f_mode)
+    low_loss_v = steady_state(_draft(same_damper(p.replace(zeta=ZETA_RESONANT), 50.0),
+                                     "voltage"), f_mode)
+    # a wideband voice-coil actuator: the same motor and damper, no spring to speak of
+    vca_v = steady_state(_draft(same_damper(p.replace(zeta=ZETA_RESONANT), 1.0), "voltage"),
+                         f_mode)
 
     def cost(st):
         return float(st["supply"] / st.amplitude("x_skin") ** 2)
@@ -166,7 +177,7 @@ def _supply_numbers(p, f_mode):
     return {
         "eta_resonant": Number(float(metrics.supply_to_skin_efficiency(res_v)), "-",
                                f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, voltage "
-                               "drive", "battery_view", 100.0, "%", ".3f"),
+                               "drive, the draft's skin", "battery_view", 100.0, "%", ".3f"),
         "eta_peak_offset": Number(float(f_peak / f_mode - 1), "-",
                                   "where the supply-to-skin efficiency peaks, relative to the "
                                   "mode", "battery_view", 100.0, "%", ".1e"),
@@ -175,8 +186,13 @@ def _supply_numbers(p, f_mode):
                                        f"mode, ζ = {ZETA_DAMPED:g} over ζ = {ZETA_RESONANT:g}",
                                        "battery_view", digits=",.0f"),
         "low_loss_ratio": Number(cost(low_loss_v) / cost(res_v), "-",
-                                 "the same, a light damper with its resonance at 50 Hz over "
-                                 "the resonant LRA, at the mode", "battery_view", digits=",.0f"),
+                                 "the same, the resonant LRA's damper B1 with the resonance "
+                                 "moved to 50 Hz, over the resonant LRA, at the mode",
+                                 "battery_view", digits=",.0f"),
+        "vca_ratio": Number(cost(vca_v) / cost(res_v), "-",
+                            "the same, a wideband voice-coil actuator (the same motor and "
+                            "damper B1, no spring to speak of: f_n = 1 Hz)", "battery_view",
+                            digits=",.0f"),
         "detuning_draft": Number(detuned["draft"], "-",
                                  f"supply power for the same skin displacement "
                                  f"{100 * DETUNING:g} % above the mode, over that at it, "
@@ -216,7 +232,8 @@ def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, fl
 
 
 #: The key numbers the introduction's table gives; the conclusions list the rest.
-HEADLINE_KEYS = ("f_mode", "ee_resonant", "ee_damped", "eta_resonant", "same_frequency_ratio",
+HEADLINE_KEYS = ("f_mode", "ee_resonant", "ee_resonant_kv", "ee_damped", "eta_resonant",
+                 "eta_resonant_kv", "same_frequency_ratio", "vca_ratio",
                  "low_loss_ratio", "detuning_draft", "click_resonant", "click_damped",
                  "real_ee", "parallel_over_series")
 
@@ -240,10 +257,10 @@ def _click_numbers(p, f_mode, condition="grasp"):
         "click_resonant": Number(resonant, "J",
                                  f"supply energy of a just-perceptible 4-cycle click at the "
                                  f"mode, ζ = {ZETA_RESONANT:g} ({THRESHOLD_WORDS[condition]})",
-                                 "battery_view", 1e6, "µJ", ".1f"),
+                                 "battery_view", 1e6, "µJ", ".2g"),
         "click_damped": Number(float(damped.min()), "J",
                                f"the cheapest such click for ζ = {ZETA_DAMPED:g} over {where}",
-                               "battery_view", 1e6, "µJ", ".0f"),
+                               "battery_view", 1e6, "µJ", ".2g"),
         "click_damped_hz": Number(float(band[np.argmin(damped)]), "Hz",
                                   f"where that cheapest click is", "battery_view",
                                   digits=".0f"),
@@ -262,9 +279,18 @@ def _real_numbers(p):
 
 
 def _hand_numbers(p):
+    points = {name: at_mode(name, p.replace(zeta=ZETA_RESONANT))
+              for name in ("draft", "kelvin_voigt")}
     rows = {name: at_mode(name, p).ee for name in ("draft", "kelvin_voigt")}
     k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
     return {
+        "ee_resonant_kv": Number(points["kelvin_voigt"].ee, "-",
+                                 f"ee at the mode, ζ = {ZETA_RESONANT:g}, the Kelvin–Voigt "
+                                 f"skin (which measured fingertips favour)", "hands",
+                                 100.0, "%", ".2f"),
+        "eta_resonant_kv": Number(points["kelvin_voigt"].supply_to_skin_efficiency, "-",
+                                  f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, the "
+                                  f"Kelvin–Voigt skin", "hands", 100.0, "%", ".2f"),
         "parallel_over_series": Number(rows["kelvin_voigt"] / rows["draft"], "-",
                                        "ee at the mode, the Kelvin–Voigt skin (spring and "
                                        "damper in parallel) over the draft's (in series)",
@@ -318,18 +344,23 @@ def summary_curves(params: LRAParameters | None = None, zetas=SUMMARY_ZETAS,
     dict
         ``frequency`` [Hz] and ``click_frequency`` [Hz]; ``ee``,
         ``supply_to_skin_efficiency`` [-] and ``click_energy`` [J], each a
-        dict zeta -> array; ``mode_hz``, the LRA's mode [Hz].
+        dict zeta -> array; ``efficiency_limit``, zeta -> the transducer's
+        ceiling on the supply-to-skin efficiency [-]; ``mode_hz``, the LRA's
+        mode [Hz].
     """
     p = LRAParameters() if params is None else params
     f = np.geomspace(band[0], band[1], 600)
     fc = np.geomspace(band[0], band[1], 41)
     out = {"frequency": f, "click_frequency": fc, "mode_hz": _mode(p), "zetas": tuple(zetas),
-           "ee": {}, "supply_to_skin_efficiency": {}, "click_energy": {}}
+           "ee": {}, "supply_to_skin_efficiency": {}, "click_energy": {},
+           "efficiency_limit": {}}
     for z in zetas:
         q = p.replace(zeta=z)
         out["ee"][z] = metrics.ee(steady_state(_draft(q), f))
+        voltage = _draft(q, "voltage")
         out["supply_to_skin_efficiency"][z] = metrics.supply_to_skin_efficiency(
-            steady_state(_draft(q, "voltage"), f))
+            steady_state(voltage, f))
+        out["efficiency_limit"][z] = float(metrics.efficiency_limit(voltage))
         system = networks.draft(q.batch(f_n=np.full(fc.size, q.f_n)), "voltage").system()
         events = haptic_events(system, fc)
         out["click_energy"][z] = events.scaled_to_envelope(threshold_displacement(fc, condition))

@@ -47,13 +47,18 @@ def run(args, setup):
              "peak_envelope": "m", "peak_stroke": "m", "exceeds_stroke_limit": "-",
              "rise_time": "s", "decay_time": "s", "drive_end": "s"}
     out = {**model.header(), "kind": args.kind, "stroke_limit_m": stroke_limit_json(system)}
-    out.update({suffixed(k, units.get(k, "J")): v for k, v in e.as_dict().items()})
+    # what the finger feels: the surface it touches (thresholds are measured there)
+    touched = system.roles.perceived_displacement
+    out["perceived_displacement_m"] = e.peak_envelope
+    out[f"{touched}_peak_m"] = e.peak_perceived_displacement
+    out.update({suffixed(k, units.get(k, "J")): v for k, v in e.as_dict().items()
+                if k != "peak_perceived_displacement"})
     warn_stroke(system, e.peak_stroke, "the event's peak stroke")
     threshold = float(threshold_displacement(f, args.threshold))
     out["threshold_condition"] = describe(args.threshold)
     if math.isfinite(threshold):
         out["threshold_displacement_m"] = threshold
-        out["perceptible"] = bool(e.peak_envelope >= threshold)
+        out["perceptible"] = bool(e.peak_envelope >= threshold)     # on the touched surface
         out["just_perceptible_energy_j"] = e.scaled_to_envelope(threshold)
     else:
         warnings.warn(f"the detection thresholds cover {THRESHOLD_RANGE_HZ[0]:g} to "
