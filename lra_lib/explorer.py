@@ -153,6 +153,8 @@ def _draw(figure, f, scan, state):
     if "supply" in scan.flows:
         ax_eff.loglog(f, 100 * metrics.supply_to_skin_efficiency(scan), color="#d48a00",
                       label="supply to skin")
+        ax_eff.axhline(100 * float(metrics.efficiency_limit(scan.system)), color="#d48a00",
+                       lw=0.8, ls=(0, (4, 2)), label="its ceiling η_max")
     ax_eff.axvline(state["drive_frequency_hz"], color="k", lw=0.8, ls="--")
     ax_eff.axvline(state["lra_mode_hz"], color="0.3", lw=0.9, ls=(0, (1, 2)))
     ax_eff.set_xlabel("drive frequency [Hz]")
