@@ -106,3 +106,15 @@ def test_the_fair_non_resonant_rival_keeps_the_lras_damper():
         q = same_damper(p, f_n)
         assert q.f_n == f_n and q.b1 == pytest.approx(p.b1, rel=1e-12)
         assert q.m1 == p.m1 and q.bl == p.bl and q.r_e == p.r_e
+
+
+def test_the_headline_spread_covers_both_skins(numbers):
+    from lra_lib.book.answers import key_ranges
+
+    spread = key_ranges()
+    for key in ("ee_resonant", "eta_resonant", "click_resonant", "same_frequency_ratio"):
+        low, high = spread[key]
+        assert low <= numbers[key].value <= high, key
+    # the Kelvin-Voigt skin's headline lies inside too: both skins are in the spread
+    assert spread["ee_resonant"][0] <= numbers["ee_resonant_kv"].value <= spread["ee_resonant"][1]
+    assert spread["same_frequency_ratio"][0] > 100

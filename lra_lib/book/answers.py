@@ -32,7 +32,7 @@ from ..perception import threshold_displacement
 from ..sensitivity import FACTORS
 from ..steady import steady_state
 
-__all__ = ["Number", "HEADLINE_KEYS", "same_damper", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
+__all__ = ["Number", "HEADLINE_KEYS", "SITUATION_FACTORS", "key_ranges", "same_damper", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
            "CLICK_BAND", "SUMMARY_ZETAS"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
@@ -82,6 +82,54 @@ class Number:
         else:
             value = format(self.value * self.scale, self.digits).replace("-", "−")
         return f"{value}\u00a0{unit}" if unit not in ("", "-") else value
+
+
+#: The ranges a key number's spread is taken over: the hand's and the case's,
+#: as sourced (:data:`lra_lib.sensitivity.FACTORS`); the LRA is the design.
+SITUATION_FACTORS = ("k_skin", "b_skin", "n_contact", "m2")
+
+
+def key_ranges(params: LRAParameters | None = None) -> dict:
+    """The spread of the headline numbers over both skins and the sourced ranges.
+
+    For the resonant LRA (:data:`ZETA_RESONANT`) in the draft's and the
+    Kelvin–Voigt hand, at every corner of the :data:`SITUATION_FACTORS`'
+    sourced ranges, each at its own mode: ee, the supply-to-skin efficiency,
+    the just-perceptible 4-cycle click (grasp threshold, felt on the case)
+    and the supply power that the non-resonant LRA (:data:`ZETA_DAMPED`)
+    needs for the same case motion there.
+
+    Returns
+    -------
+    dict of str -> (float, float)
+        Key number name -> (lowest, highest), in the number's own units.
+    """
+    import itertools
+
+    p = LRAParameters() if params is None else params
+    corners = list(itertools.product(*[(FACTORS[k].low, FACTORS[k].high)
+                                       for k in SITUATION_FACTORS]))
+    columns = {k: np.array([c[i] for c in corners], dtype=float)
+               for i, k in enumerate(SITUATION_FACTORS)}
+    columns["n_contact"] = np.rint(columns["n_contact"])
+    out = {k: [] for k in ("ee_resonant", "eta_resonant", "click_resonant",
+                           "same_frequency_ratio")}
+    for name in ("draft", "kelvin_voigt"):
+        res = p.replace(zeta=ZETA_RESONANT).batch(**columns)
+        damp = p.replace(zeta=ZETA_DAMPED).batch(**columns)
+        f = model.lra_modes(networks.build(name, res).system())[0]
+        out["ee_resonant"] += list(metrics.ee(steady_state(
+            networks.build(name, res).system(), f)))
+        volt = networks.build(name, res, "voltage").system()
+        out["eta_resonant"] += list(metrics.supply_to_skin_efficiency(steady_state(volt, f)))
+        events = haptic_events(volt, f)
+        out["click_resonant"] += list(events.scaled_to_envelope(
+            threshold_displacement(f, "grasp")))
+        skin = volt.roles.skin_displacement       # the headline's measure (any, at one frequency)
+        cost = [metrics.supply_per_squared(steady_state(
+            networks.build(name, q, "voltage").system(), f), skin) for q in (damp, res)]
+        out["same_frequency_ratio"] += list(cost[0] / cost[1])
+    return {k: (float(np.min(v)), float(np.max(v))) for k, v in out.items()}
 
 
 def _draft(p, drive="force"):
