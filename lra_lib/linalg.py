@@ -82,3 +82,41 @@ def expm(a) -> np.ndarray:
     r[~np.isfinite(norm)] = np.nan
     r = r * (d[None, :, None] / d[None, None, :])
     return r.reshape(shape)
+
+
+def gramian(a, b, duration: float) -> np.ndarray:
+    """The controllability Gramian ``W(T) = int_0^T e^{As} b b^T e^{A^T s} ds``. [-]
+
+    Van Loan's block exponential over a step short enough that no mode grows
+    or decays by more than e, then doubled up to ``T``:
+    ``W(2h) = W(h) + e^{Ah} W(h) e^{A^T h}``. Unlike the Lyapunov form
+    ``W_inf - e^{AT} W_inf e^{A^T T}`` it needs no stable A (a network that
+    can drift has a zero eigenvalue), and unlike one Van Loan exponential over
+    ``T`` it does not overflow on a stiff mode.
+
+    Parameters
+    ----------
+    a : array_like, shape (n, n)
+    b : array_like, shape (n,) or (n, m)
+    duration : float
+        T, > 0. [s]
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float).reshape(a.shape[0], -1)
+    n = a.shape[0]
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be finite and > 0 s, got {duration!r}")
+    rate = float(np.abs(a).sum(axis=0).max())           # bounds every |eigenvalue|
+    doublings = max(0, int(np.ceil(np.log2(max(rate * duration, 1e-300)))))
+    h = duration / 2**doublings
+    big = np.zeros((2 * n, 2 * n))
+    big[:n, :n] = -a
+    big[:n, n:] = b @ b.T
+    big[n:, n:] = a.T
+    e = expm((big * h)[None])[0]
+    step = e[n:, n:].T                                   # e^{A h}
+    w = step @ e[:n, n:]
+    for _ in range(doublings):
+        w = w + step @ w @ step.T
+        step = step @ step
+    return (w + w.T) / 2

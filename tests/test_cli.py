@@ -364,3 +364,28 @@ def test_burst_reports_what_the_finger_feels(capsys, network, touched):
     assert out["just_perceptible_energy_j"] == pytest.approx(
         out["input_energy_j"] * (out["threshold_displacement_m"]
                                  / out["perceived_displacement_m"]) ** 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("waveform", ["open-loop", "min-energy"])
+def test_click_is_the_library_and_never_beats_the_limit(capsys, waveform):
+    from lra_lib.waveforms import click
+
+    out = run_json(capsys, "click", "--waveform", waveform, "--duration", "0.02",
+                   "--target", "1e-7")
+    one = click(networks.draft(LRAParameters()), waveform, 0.02, 1e-7)
+    assert out["supply_energy_j"] == pytest.approx(one.supply_energy, rel=1e-12)
+    assert out["copper_loss_limit_j"] == pytest.approx(one.copper_loss_limit, rel=1e-12)
+    assert out["copper_loss_j"] >= out["copper_loss_limit_j"] * (1 - 1e-6)
+    assert out["perceived_displacement_m"] == pytest.approx(1e-7, rel=1e-9)
+    assert out["charge_uah"] == pytest.approx(out["supply_energy_j"] / 3.7 / 3600 * 1e6)
+    assert {"rise_time_s", "stop_time_s", "drive_frequency_hz", "params", "warnings"} <= set(out)
+
+
+def test_click_refuses_what_does_not_apply(capsys):
+    for args, fragment in ((["--network", "jig"], "has no skin"),
+                           (["--waveform", "min-energy", "--frequency", "150"],
+                            "open-loop waveform only")):
+        base = ["click", "--waveform", "open-loop", "--duration", "0.02", "--target", "1e-7"]
+        code = main(base + args)
+        err = capsys.readouterr()[1]
+        assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1

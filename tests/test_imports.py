@@ -27,7 +27,8 @@ LAYERS = {
                  "linalg",
                  "formatting"},
     "analysis": {"simulate", "moments", "ledger", "steady", "metrics", "model", "haptics",
-                 "perception", "closed_forms", "convergence", "actuators", "draft", "operating"},
+                 "perception", "closed_forms", "convergence", "actuators", "draft", "operating",
+                 "waveforms"},
     "studies": {"evaluators", "sweep", "grids", "io", "sensitivity", "plots", "explorer",
                 "bench"},
     "book": {"book"},
@@ -157,7 +158,8 @@ def test_the_command_starts_without_heavy_imports():
 def test_the_parser_lists_agree_with_the_library():
     from lra_lib import actuators, drives, evaluators, haptics, ledger, perception, sensitivity
     from lra_lib import sweep as sweep_module
-    from lra_lib.cli import burst, common, sensitivity as cli_sensitivity, simulate, sweep
+    from lra_lib import waveforms
+    from lra_lib.cli import burst, click, common, sensitivity as cli_sensitivity, simulate, sweep
 
     assert common.ACTUATOR_NAMES == tuple(actuators.ACTUATORS)
     assert simulate.WAVEFORMS == tuple(drives.DRIVES)
@@ -167,6 +169,7 @@ def test_the_parser_lists_agree_with_the_library():
     assert sweep.METHODS == tuple(evaluators.METHODS)
     assert sweep.EXPERIMENTS == tuple(sweep_module.EXPERIMENTS)
     assert cli_sensitivity.CASES == tuple(sensitivity.CASES)
+    assert click.WAVEFORMS == tuple(waveforms.WAVEFORMS)
 
 
 def test_deprecated_aliases_still_work():

@@ -51,3 +51,37 @@ def test_special_stacks():
     out = expm(bad)
     np.testing.assert_allclose(out[0], np.eye(2), rtol=0, atol=1e-15)
     assert not np.isfinite(out[1]).all()
+
+
+def test_the_gramian_against_quadrature_and_lyapunov():
+    import scipy.integrate
+
+    from lra_lib.linalg import gramian
+
+    rng = np.random.default_rng(1)
+    a = rng.normal(size=(4, 4)) - 3 * np.eye(4)
+    b = rng.normal(size=4)
+    t = 0.7
+    w = gramian(a, b, t)
+    integrand = lambda s: (scipy.linalg.expm(a * s) @ np.outer(b, b)         # noqa: E731
+                           @ scipy.linalg.expm(a.T * s)).ravel()
+    ref = scipy.integrate.quad_vec(integrand, 0, t, epsabs=1e-14, epsrel=1e-12)[0].reshape(4, 4)
+    assert np.abs(w - ref).max() <= 1e-12 * np.abs(ref).max()
+    w_inf = scipy.linalg.solve_continuous_lyapunov(a, -np.outer(b, b))
+    e = scipy.linalg.expm(a * t)
+    assert np.abs(w - (w_inf - e @ w_inf @ e.T)).max() <= 1e-12 * np.abs(w).max()
+
+
+def test_the_gramian_of_a_stiff_network_that_drifts():
+    """The draft's current-driven network has a zero eigenvalue (the case can
+    drift on the skin's damper) and a 3e4 /s skin mode: no Lyapunov form and
+    no single Van Loan exponential over 50 ms; the doubling is finite,
+    symmetric and positive semi-definite, and grows with T."""
+    from lra_lib.linalg import gramian
+
+    s = networks.draft(LRAParameters(), "current").system()
+    w = [gramian(s.a, s.b[:, 0], t) for t in (0.005, 0.05)]
+    for x in w:
+        assert np.all(np.isfinite(x)) and np.allclose(x, x.T)
+        assert np.linalg.eigvalsh(x).min() > -1e-12 * np.abs(x).max()
+    assert np.all(np.linalg.eigvalsh(w[1] - w[0]) > -1e-12 * np.abs(w[1]).max())

@@ -28,6 +28,7 @@ Examples
     lra steady --network examples/wrist.toml --set wrist.m=0.1 --json
     lra simulate --zeta 1 --waveform pulse --method trapezoid --json
     lra burst --cycles 4 --brake 2 --voltage 2 --json
+    lra click --waveform min-energy --duration 0.02 --target 1e-7 --json
     lra sweep --waveform pulse --method exact --out sweep.nc
     lra plot sweep.nc --quantity leak_percent --out leak.png
     lra sweep --method steady --param m2=0.10:0.45:8 --param zeta=geom:0.01:1:10 \\
@@ -53,10 +54,10 @@ from .common import Parser, UsageError
 __all__ = ["main", "COMMANDS", "build_parser", "parse_overrides"]
 
 #: The subcommands, each a module of this package.
-COMMANDS = ("modes", "steady", "simulate", "burst", "sweep", "jig", "plot", "sensitivity",
-            "bench")
+COMMANDS = ("modes", "steady", "simulate", "burst", "click", "sweep", "jig", "plot",
+            "sensitivity", "bench")
 #: Commands whose result carries the model's ``params`` in its JSON.
-_WITH_PARAMS = ("modes", "steady", "simulate", "burst", "sweep", "jig", "sensitivity")
+_WITH_PARAMS = ("modes", "steady", "simulate", "burst", "click", "sweep", "jig", "sensitivity")
 
 
 def _module(name):

@@ -1,0 +1,89 @@
+"""``lra click``: a click's drive scaled to a perceived displacement, against the
+cheapest click there is."""
+
+from __future__ import annotations
+
+from .common import UsageError, add_common, positive
+
+HELP = "a click scaled to a perceived displacement, against the least copper loss possible"
+#: The waveforms (:data:`lra_lib.waveforms.WAVEFORMS`; a test keeps them equal).
+WAVEFORMS = ("open-loop", "min-energy")
+#: The supply voltage the charge per click is stated at (a Li-ion cell). [V]
+SUPPLY_VOLTAGE = 3.7
+
+
+def add(sub):
+    p = sub.add_parser("click", help=HELP, description=HELP + ".")
+    add_common(p)
+    p.add_argument("--waveform", choices=WAVEFORMS, required=True,
+                   help="open-loop: a sine of voltage at --frequency for the duration, then "
+                        "off; min-energy: the coil current of least copper loss that reaches "
+                        "the target at the end of the duration")
+    p.add_argument("--duration", type=positive, required=True, metavar="S",
+                   help="the click's duration T [s], e.g. 0.02")
+    p.add_argument("--target", type=positive, required=True, metavar="M",
+                   help="the perceived displacement wanted: the peak displacement of the "
+                        "surface the finger touches (the case) within T [m], e.g. 1e-7")
+    p.add_argument("--frequency", type=positive, metavar="HZ",
+                   help="the open-loop sine's frequency (default: the actuator's own f_n, a "
+                        "part's nominal)")
+    p.add_argument("--dt", type=positive, default=1e-5, help="time step [s] (default 1e-5)")
+    return p
+
+
+def run(args, setup):
+    from ..waveforms import click
+
+    if args.waveform == "min-energy" and args.frequency is not None:
+        raise UsageError("--frequency applies to the open-loop waveform only")
+    network = setup.network()
+    if network.coil is None:
+        raise UsageError(f"the {network.name} network has no coil: a click's copper loss needs "
+                         f"one")
+    if not network.skin:
+        raise UsageError(f"the {network.name} network has no skin: nothing feels the click")
+    c = click(network, args.waveform, args.duration, args.target, args.frequency, args.dt)
+    charge = c.supply_energy / SUPPLY_VOLTAGE
+    touched = network.touched_body
+    return {"network": network.name, "waveform": c.waveform,
+            "duration_s": args.duration, "target_m": args.target,
+            "drive_frequency_hz": c.drive_frequency_hz,
+            "supply_energy_j": c.supply_energy, "copper_loss_j": c.copper_loss,
+            "copper_loss_limit_j": c.copper_loss_limit,
+            "copper_loss_over_limit": c.copper_loss / c.copper_loss_limit,
+            "perceived_displacement_m": c.perceived_displacement,
+            "perceived_on": touched,
+            "peak_voltage_v": float(abs(c.voltage).max()),
+            "peak_current_a": float(abs(c.current).max()),
+            "rise_time_s": c.rise_time, "stop_time_s": c.stop_time,
+            "supply_voltage_v": SUPPLY_VOLTAGE, "charge_uah": charge / 3600 * 1e6}
+
+
+def human(result) -> None:
+    """The click in the units its costs are read in: µJ, µAh at the stated supply
+    voltage, ms."""
+    def uj(v):
+        return f"{1e6 * v:.4g}\u00a0µJ"
+
+    frequency = result["drive_frequency_hz"]
+    rows = [
+        ("network", result["network"]), ("waveform", result["waveform"]),
+        ("duration", f"{1e3 * result['duration_s']:.4g}\u00a0ms"),
+        ("perceived displacement", f"{1e9 * result['perceived_displacement_m']:.4g}\u00a0nm "
+                                   f"(the {result['perceived_on']}'s peak within the duration)"),
+        ("drive frequency", "—" if frequency is None else f"{frequency:.5g}\u00a0Hz"),
+        ("supply energy", f"{uj(result['supply_energy_j'])} = "
+                          f"{result['charge_uah']:.3g}\u00a0µAh at "
+                          f"{result['supply_voltage_v']:g}\u00a0V"),
+        ("copper loss", uj(result["copper_loss_j"])),
+        ("least copper loss possible", f"{uj(result['copper_loss_limit_j'])} "
+                                       f"(this click: {result['copper_loss_over_limit']:.3f} "
+                                       f"times it)"),
+        ("peak voltage, current", f"{1e3 * result['peak_voltage_v']:.4g}\u00a0mV, "
+                                  f"{1e3 * result['peak_current_a']:.4g}\u00a0mA"),
+        ("rise time", f"{1e3 * result['rise_time_s']:.4g}\u00a0ms (to 90 % of the peak)"),
+        ("stop time", f"{1e3 * result['stop_time_s']:.4g}\u00a0ms (after the drive, to 10 %)"),
+    ]
+    width = max(len(a) for a, _ in rows)
+    for a, b in rows:
+        print(f"{a.ljust(width)}  {b}")

@@ -1,0 +1,69 @@
+"""Click waveforms against the least copper loss possible (the Gramian limit)."""
+import numpy as np
+import pytest
+
+from lra_lib import LRAParameters, networks
+from lra_lib.actuators import actuator
+from lra_lib.drives import time_grid
+from lra_lib.simulate import simulate
+from lra_lib.waveforms import WAVEFORMS, click, copper_loss_limit, min_energy_click
+
+
+def _brute_force(network, duration, target, n_basis, dt=2e-6):
+    """The least copper loss over currents spanned by a basis (Legendre
+    polynomials on [0, T]): each basis current simulated, the case's
+    displacement at T read, min R a^2 / (g^T G^-1 g) with G their Gram
+    matrix. Independent of the Gramian: no matrix function of A."""
+    system = network.with_drive("current").system()
+    t = time_grid(duration, dt)
+    z = 2 * t / duration - 1
+    basis = [np.polynomial.legendre.Legendre.basis(k)(z) for k in range(n_basis)]
+    x_end = np.array([simulate(system, t, u)[system.roles.perceived_displacement][-1]
+                      for u in basis])
+    weights = np.full(t.size, dt)
+    weights[[0, -1]] = dt / 2
+    gram = np.array([[np.sum(weights * u * v) for v in basis] for u in basis])
+    return network.coil.resistance * target**2 / (x_end @ np.linalg.solve(gram, x_end))
+
+
+@pytest.mark.parametrize("duration", [0.01, 0.03])
+def test_the_gramian_limit_is_what_a_waveform_basis_approaches(duration):
+    net = networks.draft(LRAParameters())
+    limit = copper_loss_limit(net, duration, 1e-7)
+    coarse, fine = (_brute_force(net, duration, 1e-7, n) for n in (8, 24))
+    # a basis can only do worse than every current, and a richer one comes closer
+    assert limit <= fine * (1 + 1e-6) and fine <= coarse * (1 + 1e-9)
+    assert fine == pytest.approx(limit, rel=0.02)
+
+
+@pytest.mark.parametrize("name", ["draft", "kelvin_voigt", "adapter"])
+def test_the_min_energy_click_reaches_the_limit_and_nothing_beats_it(name):
+    for params in (LRAParameters(), actuator("g1040003d")):
+        net = networks.build(name, params)
+        for duration in (0.005, 0.02, 0.06):
+            me = min_energy_click(net, duration, 1e-7)
+            assert me.copper_loss == pytest.approx(me.copper_loss_limit, rel=0.02)
+            assert me.perceived_displacement == pytest.approx(1e-7, rel=1e-9)
+            ol = click(net, "open-loop", duration, 1e-7)
+            assert ol.copper_loss >= ol.copper_loss_limit * (1 - 1e-6)
+            assert ol.copper_loss_limit == pytest.approx(me.copper_loss_limit, rel=1e-12)
+
+
+def test_the_limit_falls_with_the_time_allowed_and_goes_as_the_target_squared():
+    net = networks.draft(LRAParameters())
+    limits = [copper_loss_limit(net, t, 1e-7) for t in (0.005, 0.01, 0.02, 0.04)]
+    assert all(b < a for a, b in zip(limits, limits[1:]))
+    assert copper_loss_limit(net, 0.02, 2e-7) == pytest.approx(4 * limits[2], rel=1e-12)
+
+
+def test_bad_clicks_are_refused():
+    net = networks.draft(LRAParameters())
+    with pytest.raises(ValueError, match="duration must be finite and > 0"):
+        copper_loss_limit(net, 0.0, 1e-7)
+    with pytest.raises(ValueError, match="has no skin"):
+        copper_loss_limit(networks.jig(LRAParameters()), 0.02, 1e-7)
+    with pytest.raises(ValueError, match="no frequency of its own"):
+        click(net, "min-energy", 0.02, 1e-7, frequency=150.0)
+    with pytest.raises(ValueError, match="waveform must be one of"):
+        click(net, "square", 0.02, 1e-7)
+    assert WAVEFORMS == ("open-loop", "min-energy")
