@@ -18,8 +18,10 @@ compared with a limit no waveform can beat:
   the coil's stored energy).
 * :func:`open_loop_click`: a sine of voltage at a fixed frequency (the
   part's nominal by default) for T, then off.
+* :func:`overdrive_brake_click`: the same sine overdriven for its first
+  cycles and reversed at its end to brake, as phone drivers do open loop.
 
-Overdrive-and-brake and closed-loop drives are not modelled yet.
+The closed-loop drive (auto-resonance on the back-EMF) is not modelled yet.
 """
 from __future__ import annotations
 
@@ -35,11 +37,17 @@ from .linalg import expm, gramian
 from .network import Network
 from .simulate import simulate
 
-__all__ = ["WAVEFORMS", "Click", "copper_loss_limit", "min_energy_click", "open_loop_click",
-           "click"]
+__all__ = ["WAVEFORMS", "OVERDRIVE", "Click", "copper_loss_limit", "min_energy_click",
+           "open_loop_click", "overdrive_brake_click", "click"]
 
 #: The waveforms :func:`click` makes.
-WAVEFORMS = ("open-loop", "min-energy")
+WAVEFORMS = ("open-loop", "overdrive-brake", "min-energy")
+#: The overdrive-and-brake drive's shape, as phone drivers configure it
+#: (``parameters.md``): the first cycles at an overdrive of about twice the
+#: rated voltage (a 1.2 V rms part overdriven at 2.5 V rms), and the last
+#: cycles of the duration in antiphase at that same clamp. Assumed: 2 cycles
+#: of overdrive, 2 of braking. [-]
+OVERDRIVE = {"ratio": 2.0, "overdrive_cycles": 2.0, "brake_cycles": 2.0}
 
 
 @dataclass(frozen=True, eq=False)
@@ -180,6 +188,39 @@ def open_loop_click(network: Network, duration: float, target: float,
     return _measure("open-loop", system, t, u, duration, f, limit, target)
 
 
+def overdrive_brake_click(network: Network, duration: float, target: float,
+                          frequency: float | None = None, dt: float = 1e-5,
+                          ring_time: float | None = None, shape: dict | None = None) -> Click:
+    """A sine of voltage at ``frequency``: :data:`OVERDRIVE`'s first cycles at its
+    overdrive ratio times the rated amplitude, the rated amplitude after, and its
+    last cycles of the duration in antiphase at the overdrive clamp (active
+    braking); scaled so that the touched surface's peak within the duration,
+    braking included, is ``target``.
+
+    Parameters
+    ----------
+    network, duration, target, frequency, dt, ring_time
+        As :func:`open_loop_click`.
+    shape : dict, optional
+        ``ratio``, ``overdrive_cycles``, ``brake_cycles`` (:data:`OVERDRIVE`).
+    """
+    _check(network, duration, target)
+    shape = {**OVERDRIVE, **(shape or {})}
+    f = float(network.actuator_natural_frequency() if frequency is None else frequency)
+    brake_time = shape["brake_cycles"] / f
+    if shape["overdrive_cycles"] / f + brake_time > duration:
+        raise ValueError(f"a click of {1e3 * duration:g} ms is shorter than its "
+                         f"{shape['overdrive_cycles']:g} cycles of overdrive and "
+                         f"{shape['brake_cycles']:g} of braking at {f:.4g} Hz")
+    system = network.with_drive("voltage").system()
+    t = _record(system, duration, dt, ring_time)
+    gain = np.where(t < shape["overdrive_cycles"] / f, shape["ratio"], 1.0)
+    gain = np.where(t >= duration - brake_time, -shape["ratio"], gain)
+    u = np.where(t < duration, gain * np.sin(2 * np.pi * f * t), 0.0)
+    limit = copper_loss_limit(network, duration, target)
+    return _measure("overdrive-brake", system, t, u, duration, f, limit, target)
+
+
 def min_energy_click(network: Network, duration: float, target: float, dt: float = 1e-5,
                      ring_time: float | None = None) -> Click:
     """The coil current of least copper loss that brings the touched surface to
@@ -215,6 +256,8 @@ def click(network: Network, waveform: str, duration: float, target: float,
     """One click of a :data:`WAVEFORMS` waveform, scaled to ``target``."""
     if waveform == "open-loop":
         return open_loop_click(network, duration, target, frequency, dt)
+    if waveform == "overdrive-brake":
+        return overdrive_brake_click(network, duration, target, frequency, dt)
     if waveform == "min-energy":
         if frequency is not None:
             raise ValueError("the min-energy waveform has no frequency of its own")

@@ -44,9 +44,10 @@ def test_the_min_energy_click_reaches_the_limit_and_nothing_beats_it(name):
             me = min_energy_click(net, duration, 1e-7)
             assert me.copper_loss == pytest.approx(me.copper_loss_limit, rel=0.02)
             assert me.perceived_displacement == pytest.approx(1e-7, rel=1e-9)
-            ol = click(net, "open-loop", duration, 1e-7)
-            assert ol.copper_loss >= ol.copper_loss_limit * (1 - 1e-6)
-            assert ol.copper_loss_limit == pytest.approx(me.copper_loss_limit, rel=1e-12)
+            for waveform in ("open-loop", "overdrive-brake") if duration > 0.03 else ("open-loop",):
+                other = click(net, waveform, duration, 1e-7)
+                assert other.copper_loss >= other.copper_loss_limit * (1 - 1e-6)
+                assert other.copper_loss_limit == pytest.approx(me.copper_loss_limit, rel=1e-12)
 
 
 def test_the_limit_falls_with_the_time_allowed_and_goes_as_the_target_squared():
@@ -66,4 +67,15 @@ def test_bad_clicks_are_refused():
         click(net, "min-energy", 0.02, 1e-7, frequency=150.0)
     with pytest.raises(ValueError, match="waveform must be one of"):
         click(net, "square", 0.02, 1e-7)
-    assert WAVEFORMS == ("open-loop", "min-energy")
+    assert WAVEFORMS == ("open-loop", "overdrive-brake", "min-energy")
+
+
+def test_overdrive_and_braking_rise_and_stop_sooner_and_pay_for_it():
+    net = networks.draft(LRAParameters())
+    plain = click(net, "open-loop", 0.04, 1e-7)
+    fast = click(net, "overdrive-brake", 0.04, 1e-7)
+    assert fast.rise_time < plain.rise_time and fast.stop_time < 0.5 * plain.stop_time
+    assert fast.copper_loss > plain.copper_loss >= plain.copper_loss_limit
+    assert fast.perceived_displacement == pytest.approx(1e-7, rel=1e-9)
+    with pytest.raises(ValueError, match="shorter than its 2 cycles of overdrive"):
+        click(net, "overdrive-brake", 0.02, 1e-7)

@@ -7,7 +7,7 @@ from .common import UsageError, add_common, positive
 
 HELP = "a click scaled to a perceived displacement, against the least copper loss possible"
 #: The waveforms (:data:`lra_lib.waveforms.WAVEFORMS`; a test keeps them equal).
-WAVEFORMS = ("open-loop", "min-energy")
+WAVEFORMS = ("open-loop", "overdrive-brake", "min-energy")
 #: The supply voltage the charge per click is stated at (a Li-ion cell). [V]
 SUPPLY_VOLTAGE = 3.7
 
@@ -17,16 +17,18 @@ def add(sub):
     add_common(p)
     p.add_argument("--waveform", choices=WAVEFORMS, required=True,
                    help="open-loop: a sine of voltage at --frequency for the duration, then "
-                        "off; min-energy: the coil current of least copper loss that reaches "
-                        "the target at the end of the duration")
+                        "off; overdrive-brake: the same sine at twice the amplitude for its "
+                        "first 2 cycles and reversed for its last 2 (active braking); "
+                        "min-energy: the coil current of least copper loss that reaches the "
+                        "target at the end of the duration")
     p.add_argument("--duration", type=positive, required=True, metavar="S",
                    help="the click's duration T [s], e.g. 0.02")
     p.add_argument("--target", type=positive, required=True, metavar="M",
                    help="the perceived displacement wanted: the peak displacement of the "
                         "surface the finger touches (the case) within T [m], e.g. 1e-7")
     p.add_argument("--frequency", type=positive, metavar="HZ",
-                   help="the open-loop sine's frequency (default: the actuator's own f_n, a "
-                        "part's nominal)")
+                   help="the sine's frequency, open-loop or overdrive-brake (default: the "
+                        "actuator's own f_n, a part's nominal)")
     p.add_argument("--dt", type=positive, default=1e-5, help="time step [s] (default 1e-5)")
     return p
 
@@ -35,7 +37,8 @@ def run(args, setup):
     from ..waveforms import click
 
     if args.waveform == "min-energy" and args.frequency is not None:
-        raise UsageError("--frequency applies to the open-loop waveform only")
+        raise UsageError("--frequency applies to the open-loop and overdrive-brake waveforms "
+                         "only")
     network = setup.network()
     if network.coil is None:
         raise UsageError(f"the {network.name} network has no coil: a click's copper loss needs "
