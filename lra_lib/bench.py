@@ -282,6 +282,22 @@ def run_sweep_bench(params: LRAParameters | None = None, steady_points: int = 2 
         out[f"events_{spp}_samples_per_period"] = {
             "events": events, "seconds": float(np.median(times)),
             "events_per_s": events / float(np.median(times))}
+    say("bench: one click of each waveform (20 ms for the open loop and the least "
+        "copper loss, 40 ms with overdrive and braking)")
+    from .networks import draft as draft_network
+    from .waveforms import WAVEFORMS, click
+
+    phone = draft_network(params)
+    for waveform in WAVEFORMS:
+        duration = 0.04 if waveform == "overdrive-brake" else 0.02
+        click(phone, waveform, duration, 1e-7)                        # warm-up
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            click(phone, waveform, duration, 1e-7)
+            times.append(time.perf_counter() - t0)
+        out[f"click_{waveform}"] = {"duration_s": duration, "seconds": float(np.median(times)),
+                                    "clicks_per_s": 1.0 / float(np.median(times))}
     return out
 
 
