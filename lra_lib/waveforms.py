@@ -20,8 +20,10 @@ compared with a limit no waveform can beat:
   part's nominal by default) for T, then off.
 * :func:`overdrive_brake_click`: the same sine overdriven for its first
   cycles and reversed at its end to brake, as phone drivers do open loop.
-
-The closed-loop drive (auto-resonance on the back-EMF) is not modelled yet.
+* :func:`closed_loop_click`: auto-resonance: a square drive in half-periods
+  set by the back-EMF's zero crossings, read with the coil open, and
+  braking until the back-EMF dies (:func:`closed_loop_run`, a switched
+  system simulated and ledgered exactly across every switch).
 """
 from __future__ import annotations
 
@@ -37,11 +39,12 @@ from .linalg import expm, gramian
 from .network import Network
 from .simulate import simulate
 
-__all__ = ["WAVEFORMS", "OVERDRIVE", "Click", "copper_loss_limit", "min_energy_click",
-           "open_loop_click", "overdrive_brake_click", "click"]
+__all__ = ["WAVEFORMS", "OVERDRIVE", "SENSING_WINDOW", "BRAKE_THRESHOLD", "Click",
+           "ClosedLoopRun", "copper_loss_limit", "min_energy_click", "open_loop_click",
+           "overdrive_brake_click", "closed_loop_run", "closed_loop_click", "click"]
 
 #: The waveforms :func:`click` makes.
-WAVEFORMS = ("open-loop", "overdrive-brake", "min-energy")
+WAVEFORMS = ("open-loop", "overdrive-brake", "closed-loop", "min-energy")
 #: The overdrive-and-brake drive's shape, as phone drivers configure it
 #: (``parameters.md``): the first cycles at an overdrive of about twice the
 #: rated voltage (a 1.2 V rms part overdriven at 2.5 V rms), and the last
@@ -221,6 +224,202 @@ def overdrive_brake_click(network: Network, duration: float, target: float,
     return _measure("overdrive-brake", system, t, u, duration, f, limit, target)
 
 
+#: The closed loop's sensing window: the coil left open for this share of each
+#: half-period, centred on the back-EMF's expected zero crossing (TI's
+#: closed-loop formula gives about 25.5 % of each period at 170 Hz,
+#: ``parameters.md``). [-]
+SENSING_WINDOW = 0.255
+#: Braking ends when the back-EMF read in a window falls below this share of
+#: its largest. [-]
+BRAKE_THRESHOLD = 0.1
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopRun:
+    """The switched simulation of a closed-loop click, at a unit drive voltage.
+
+    Attributes
+    ----------
+    t, displacement, current, voltage, back_emf : ndarray
+        The record: time [s], the touched surface's displacement [m], the
+        coil's current [A] and voltage [V], the back-EMF Bl·v_rel [V].
+    half_periods : ndarray
+        Each half-period the loop measured between zero crossings. [s]
+    flows : dict of str -> float
+        Energy of every flow over the event, segment by segment. [J]
+    switch_loss : float
+        The coil's magnetic energy ½ L i² given up each time it is opened. [J]
+    stored_change : float
+        The stores' energy at the end less at the start (zero, from rest). [J]
+    drive_end : float
+        When the drive (and its braking) ended. [s]
+    """
+
+    t: np.ndarray
+    displacement: np.ndarray
+    current: np.ndarray
+    voltage: np.ndarray
+    back_emf: np.ndarray
+    half_periods: np.ndarray
+    flows: dict
+    switch_loss: float
+    stored_change: float
+    drive_end: float
+
+    losses: tuple = ()
+
+    @property
+    def residual(self) -> float:
+        """Supply less every loss, the switches' and the stores' change. [J]"""
+        losses = sum(self.flows.get(k, 0.0) for k in self.losses)
+        return self.flows["supply"] - losses - self.switch_loss - self.stored_change
+
+
+def closed_loop_run(network: Network, duration: float, frequency: float | None = None,
+                    dt: float = 1e-5, ring_time: float | None = None,
+                    window: float = SENSING_WINDOW) -> ClosedLoopRun:
+    """Auto-resonance, simulated exactly across every switch, at 1 V.
+
+    The coil is driven with a constant voltage for each half-period, its
+    sign that of the back-EMF, and left open (``i = 0``) for ``window`` of
+    each half-period around the expected zero crossing of the back-EMF
+    Bl·v_rel; the crossing read there starts the next half-period, and the
+    time between crossings is the loop's half-period. The first half-period
+    is open loop at ``frequency`` (the part's nominal by default). After
+    ``duration`` the drive's sign is reversed (active braking) until the
+    back-EMF read in a window is below :data:`BRAKE_THRESHOLD` of its
+    largest, or stops falling from one window to the next (the reversed
+    drive would then sustain a motion of its own); then the coil stays open. Each segment is one exact simulation
+    (driven: the voltage-driven network; open: the network with no force),
+    and its energies the exact ledger's; opening the coil gives up its
+    magnetic energy ½ L i², counted as ``switch_loss``, so that the balance
+    closes to round-off.
+    """
+    _check(network, duration, 1.0)
+    f0 = float(network.actuator_natural_frequency() if frequency is None else frequency)
+    driven = network.with_drive("voltage").system()
+    free = network.with_drive("force").system()
+    mech = [driven.states.index(name) for name in free.states]
+    i_state = driven.states.index("i")
+    bl = network.coil.force_constant
+    inductance = network.coil.inductance
+    v_rel = free.signal_vectors(["stroke"])[0, :free.n_states]       # d/dt of the stroke
+    v_rel = np.array([v_rel[free.states.index(s.replace("v_", "x_"))] if s.startswith("v_")
+                      else 0.0 for s in free.states])
+    touched = free.signal_vectors([free.roles.perceived_displacement])[0, :free.n_states]
+    ring = float(ring_down_time(free)) if ring_time is None else float(ring_time)
+
+    records, flows, switch = [], {}, 0.0
+    state = np.zeros(free.n_states)
+    now, half, sign, last_zc, peak_emf = 0.0, 0.5 / f0, 1.0, None, 0.0
+    half_periods, braking, drive_end, last_level = [], False, None, np.inf
+
+    def run(system, length, u_level, x0):
+        n = max(2, int(np.ceil(length / dt)) + 1)
+        t = np.linspace(0.0, length, n)
+        traj = simulate(system, t, np.full(n, u_level), x0)
+        led = energy_ledger(traj, window=1.0)
+        for k, v in led.flows.items():
+            flows[k] = flows.get(k, 0.0) + float(v)
+        return traj
+
+    def keep(traj, system, start):
+        x = traj.x
+        m = x[:, mech] if system is driven else x
+        current = x[:, i_state] if system is driven else np.zeros(len(x))
+        volts = traj["voltage"] if system is driven else bl * (m @ v_rel)
+        records.append((start + traj.t, m @ touched, current, volts, bl * (m @ v_rel)))
+
+    # the first half-period, open loop, then drive and sense until the loop ends
+    drive_len = half * (1 - window / 2)
+    while True:
+        traj = run(driven, drive_len, sign, _with_current(driven, mech, i_state, state))
+        keep(traj, driven, now)
+        switch += 0.5 * inductance * float(traj.x[-1, i_state]) ** 2
+        state = traj.x[-1, mech]
+        now += drive_len
+        # the sensing window: the coil open, the back-EMF read
+        traj = run(free, window * half, 0.0, state)
+        keep(traj, free, now)
+        emf = bl * (traj.x @ v_rel)
+        peak_emf = max(peak_emf, float(np.abs(emf).max()))
+        cross = np.nonzero(np.signbit(emf[1:]) != np.signbit(emf[:-1]))[0]
+        if cross.size:
+            k = int(cross[0])
+            frac = emf[k] / (emf[k] - emf[k + 1])
+            t_zc = now + float(traj.t[k] + frac * (traj.t[k + 1] - traj.t[k]))
+            if last_zc is not None:
+                half_periods.append(t_zc - last_zc)
+                half = half_periods[-1]
+            last_zc = t_zc
+            sign = -sign
+        state = traj.x[-1]
+        now += float(traj.t[-1])
+        level = float(np.abs(emf).max())
+        # the brake ends when the back-EMF has died away, or stops falling (the
+        # reversed drive would then sustain a motion of its own)
+        if braking and (level < BRAKE_THRESHOLD * peak_emf or level >= last_level):
+            drive_end = now
+            break
+        last_level = level if braking else np.inf
+        if not braking and now >= duration:
+            braking, sign = True, -sign
+        # the next drive: to the window around the next expected crossing
+        anchor = last_zc if last_zc is not None else now
+        drive_len = max(dt, anchor + half * (1 - window / 2) - now)
+        if now > duration + 50 * half:           # braking that never converges
+            drive_end = now
+            break
+    traj = run(free, ring, 0.0, state)
+    keep(traj, free, now)
+    state = traj.x[-1]
+    t = np.concatenate([r[0] for r in records])
+    parts = [np.concatenate([r[k] for r in records]) for k in range(1, 5)]
+    stored = sum(float(free.stores[k].quadratic(state)) for k in free.stores)
+    return ClosedLoopRun(t=t, displacement=parts[0], current=parts[1], voltage=parts[2],
+                         back_emf=parts[3], half_periods=np.array(half_periods), flows=flows,
+                         switch_loss=switch, stored_change=stored, drive_end=drive_end,
+                         losses=tuple(driven.losses))
+
+
+def closed_loop_click(network: Network, duration: float, target: float,
+                      frequency: float | None = None, dt: float = 1e-5,
+                      ring_time: float | None = None) -> Click:
+    """A closed-loop click (:func:`closed_loop_run`), scaled so that the touched
+    surface's peak within ``duration`` (before braking) is ``target``. Its
+    ``drive_frequency_hz`` is the loop's, from its last half-periods before
+    braking."""
+    _check(network, duration, target)
+    run = closed_loop_run(network, duration, frequency, dt, ring_time)
+    t, order = np.unique(run.t, return_index=True)          # segment ends meet twice
+    x = run.displacement[order]
+    peak = float(np.max(np.abs(x[t <= duration * (1 + 1e-12)])))
+    k = target / peak
+    grid = np.arange(0.0, t[-1], dt)
+    uniform = np.interp(grid, t, x) * k
+    f_loop = (1.0 / (2.0 * float(np.mean(run.half_periods[-6:-2])))
+              if run.half_periods.size >= 6 else float(network.actuator_natural_frequency()))
+    env = vibration_envelope(uniform, dt, f_loop)
+    rise = float(grid[np.argmax(env >= 0.9 * target)])
+    after = np.nonzero(env >= 0.1 * target)[0]
+    stop = max(float(grid[after[-1]]) - run.drive_end, 0.0) if after.size else 0.0
+    limit = copper_loss_limit(network, duration, target)
+    return Click(waveform="closed-loop", drive_frequency_hz=f_loop,
+                 supply_energy=run.flows["supply"] * k**2,
+                 copper_loss=run.flows["copper_loss"] * k**2, copper_loss_limit=limit,
+                 perceived_displacement=target, rise_time=rise, stop_time=stop, t=t,
+                 voltage=run.voltage[order] * k, current=run.current[order] * k,
+                 displacement=x * k)
+
+
+def _with_current(driven, mech, i_state, state):
+    """The driven network's state from the mechanical one, the coil's current 0."""
+    x = np.zeros(driven.n_states)
+    x[mech] = state
+    x[i_state] = 0.0
+    return x
+
+
 def min_energy_click(network: Network, duration: float, target: float, dt: float = 1e-5,
                      ring_time: float | None = None) -> Click:
     """The coil current of least copper loss that brings the touched surface to
@@ -258,6 +457,8 @@ def click(network: Network, waveform: str, duration: float, target: float,
         return open_loop_click(network, duration, target, frequency, dt)
     if waveform == "overdrive-brake":
         return overdrive_brake_click(network, duration, target, frequency, dt)
+    if waveform == "closed-loop":
+        return closed_loop_click(network, duration, target, frequency, dt)
     if waveform == "min-energy":
         if frequency is not None:
             raise ValueError("the min-energy waveform has no frequency of its own")

@@ -67,7 +67,7 @@ def test_bad_clicks_are_refused():
         click(net, "min-energy", 0.02, 1e-7, frequency=150.0)
     with pytest.raises(ValueError, match="waveform must be one of"):
         click(net, "square", 0.02, 1e-7)
-    assert WAVEFORMS == ("open-loop", "overdrive-brake", "min-energy")
+    assert WAVEFORMS == ("open-loop", "overdrive-brake", "closed-loop", "min-energy")
 
 
 def test_overdrive_and_braking_rise_and_stop_sooner_and_pay_for_it():
@@ -79,3 +79,34 @@ def test_overdrive_and_braking_rise_and_stop_sooner_and_pay_for_it():
     assert fast.perceived_displacement == pytest.approx(1e-7, rel=1e-9)
     with pytest.raises(ValueError, match="shorter than its 2 cycles of overdrive"):
         click(net, "overdrive-brake", 0.02, 1e-7)
+
+
+@pytest.mark.parametrize("name", ["draft", "kelvin_voigt", "hand"])
+def test_the_closed_loop_ledger_closes_across_every_switch(name):
+    from lra_lib.waveforms import closed_loop_run
+
+    run = closed_loop_run(networks.build(name, LRAParameters()), 0.03)
+    assert abs(run.residual) < 1e-9 * run.flows["supply"]
+    assert run.switch_loss > 0 and run.half_periods.size > 6
+
+
+@pytest.mark.parametrize("params", [LRAParameters(), actuator("g1040003d")],
+                         ids=["draft", "g1040003d"])
+def test_the_closed_loop_finds_the_mode_and_beats_a_mistuned_open_loop(params):
+    """Started at the part's nominal frequency on a part 10 % above it, the loop's
+    frequency is within 0.5 % of the part's mode after three half-periods, and
+    the closed-loop click costs less supply energy than the open-loop one at the
+    nominal frequency."""
+    from lra_lib import model
+    from lra_lib.waveforms import closed_loop_run
+
+    part = networks.draft(params.replace(f_n=1.1 * params.f_n))
+    mode = model.modes(part.system()).lra_frequency_hz
+    run = closed_loop_run(part, 0.03, frequency=params.f_n)
+    loop = 1 / (2 * run.half_periods)
+    assert abs(loop[0] / mode - 1) > 0.01                 # it starts off the mode
+    assert np.all(np.abs(loop[3:8] / mode - 1) < 0.005)
+    closed = click(part, "closed-loop", 0.03, 1e-7, frequency=params.f_n)
+    open_ = click(part, "open-loop", 0.03, 1e-7, frequency=params.f_n)
+    assert closed.supply_energy < open_.supply_energy
+    assert closed.copper_loss >= closed.copper_loss_limit

@@ -7,7 +7,7 @@ from .common import UsageError, add_common, positive
 
 HELP = "a click scaled to a perceived displacement, against the least copper loss possible"
 #: The waveforms (:data:`lra_lib.waveforms.WAVEFORMS`; a test keeps them equal).
-WAVEFORMS = ("open-loop", "overdrive-brake", "min-energy")
+WAVEFORMS = ("open-loop", "overdrive-brake", "closed-loop", "min-energy")
 #: The supply voltage the charge per click is stated at (a Li-ion cell). [V]
 SUPPLY_VOLTAGE = 3.7
 
@@ -19,6 +19,9 @@ def add(sub):
                    help="open-loop: a sine of voltage at --frequency for the duration, then "
                         "off; overdrive-brake: the same sine at twice the amplitude for its "
                         "first 2 cycles and reversed for its last 2 (active braking); "
+                        "closed-loop: auto-resonance, a square drive whose half-periods the "
+                        "back-EMF's zero crossings set (read with the coil open), braked after "
+                        "the duration until the back-EMF dies; "
                         "min-energy: the coil current of least copper loss that reaches the "
                         "target at the end of the duration")
     p.add_argument("--duration", type=positive, required=True, metavar="S",
