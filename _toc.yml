@@ -7,6 +7,7 @@ chapters:
   - file: notebooks/q4_experiments
   - file: notebooks/battery_view
   - file: notebooks/real_lra
+  - file: notebooks/driver
   - file: notebooks/hands
   - file: notebooks/design_space
   - file: book/explorer

@@ -315,7 +315,7 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
     half_periods, braking, drive_end, last_level = [], False, None, np.inf
 
     def run(system, length, u_level, x0):
-        n = max(2, int(np.ceil(length / dt)) + 1)
+        n = max(3, int(np.ceil(length / dt)) + 1)        # the ledger needs three samples
         t = np.linspace(0.0, length, n)
         traj = simulate(system, t, np.full(n, u_level), x0)
         led = energy_ledger(traj, window=1.0)
@@ -338,24 +338,30 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
         switch += 0.5 * inductance * float(traj.x[-1, i_state]) ** 2
         state = traj.x[-1, mech]
         now += drive_len
-        # the sensing window: the coil open, the back-EMF read
-        traj = run(free, window * half, 0.0, state)
-        keep(traj, free, now)
-        emf = bl * (traj.x @ v_rel)
-        peak_emf = max(peak_emf, float(np.abs(emf).max()))
-        cross = np.nonzero(np.signbit(emf[1:]) != np.signbit(emf[:-1]))[0]
-        if cross.size:
-            k = int(cross[0])
-            frac = emf[k] / (emf[k] - emf[k + 1])
-            t_zc = now + float(traj.t[k] + frac * (traj.t[k + 1] - traj.t[k]))
-            if last_zc is not None:
-                half_periods.append(t_zc - last_zc)
-                half = half_periods[-1]
-            last_zc = t_zc
-            sign = -sign
-        state = traj.x[-1]
-        now += float(traj.t[-1])
-        level = float(np.abs(emf).max())
+        # the sensing window: the coil open, the back-EMF read; a crossing not yet
+        # there is waited for, window by window, for up to a half-period more
+        level, waited = 0.0, 0.0
+        while True:
+            traj = run(free, window * half, 0.0, state)
+            keep(traj, free, now)
+            emf = bl * (traj.x @ v_rel)
+            level = max(level, float(np.abs(emf).max()))
+            peak_emf = max(peak_emf, level)
+            cross = np.nonzero(np.signbit(emf[1:]) != np.signbit(emf[:-1]))[0]
+            if cross.size:
+                k = int(cross[0])
+                frac = emf[k] / (emf[k] - emf[k + 1])
+                t_zc = now + float(traj.t[k] + frac * (traj.t[k + 1] - traj.t[k]))
+                if last_zc is not None:
+                    half_periods.append(t_zc - last_zc)
+                    half = half_periods[-1]
+                last_zc = t_zc
+                sign = -sign
+            state = traj.x[-1]
+            now += float(traj.t[-1])
+            waited += float(traj.t[-1])
+            if cross.size or waited >= half:
+                break
         # the brake ends when the back-EMF has died away, or stops falling (the
         # reversed drive would then sustain a motion of its own)
         if braking and (level < BRAKE_THRESHOLD * peak_emf or level >= last_level):

@@ -377,7 +377,7 @@ def test_click_is_the_library_and_never_beats_the_limit(capsys, waveform):
     assert out["copper_loss_limit_j"] == pytest.approx(one.copper_loss_limit, rel=1e-12)
     assert out["copper_loss_j"] >= out["copper_loss_limit_j"] * (1 - 1e-6)
     assert out["perceived_displacement_m"] == pytest.approx(1e-7, rel=1e-9)
-    assert out["charge_uah"] == pytest.approx(out["supply_energy_j"] / 3.7 / 3600 * 1e6)
+    assert out["charge_uah"] == pytest.approx(out["supply_energy_j"] / 3.6 / 3600 * 1e6)
     assert {"rise_time_s", "stop_time_s", "drive_frequency_hz", "params", "warnings"} <= set(out)
 
 

@@ -8,8 +8,8 @@ from .common import UsageError, add_common, positive
 HELP = "a click scaled to a perceived displacement, against the least copper loss possible"
 #: The waveforms (:data:`lra_lib.waveforms.WAVEFORMS`; a test keeps them equal).
 WAVEFORMS = ("open-loop", "overdrive-brake", "closed-loop", "min-energy")
-#: The supply voltage the charge per click is stated at (a Li-ion cell). [V]
-SUPPLY_VOLTAGE = 3.7
+#: The supply voltage the charge per click is stated at (a Li-ion cell, as the book). [V]
+SUPPLY_VOLTAGE = 3.6
 
 
 def add(sub):
