@@ -9,7 +9,8 @@ PRINT_CSS = """<style media="print">
 figure, table, .math-wrapper, mjx-container[display="true"], .cell_output img {
   break-inside: avoid; page-break-inside: avoid; }
 figure img, .cell_output img { max-height: 21cm; object-fit: contain; }
-h1, h2, h3, h4, .caption { break-after: avoid; page-break-after: avoid; }
+h1, h2, h3, h4, .caption { break-after: avoid; page-break-after: avoid;
+  break-inside: avoid; page-break-inside: avoid; }
 .lra-download { display: none; }
 .toggle-hidden, details > * { display: block !important; visibility: visible !important; }
 </style>
