@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import check_sampling
 from .drives import time_grid
 from .haptics import ring_down_time, vibration_envelope
 from .ledger import energy_ledger
@@ -93,7 +94,18 @@ class Click:
     displacement: np.ndarray
 
 
-def _check(network: Network, duration, target):
+#: Targets whose square double precision holds (energies go as the target squared). [m]
+TARGET_RANGE = (1e-150, 1e150)
+#: The fewest time steps a click's duration may hold. [-]
+MIN_STEPS = 10
+
+
+def _check(network: Network, duration, target, dt=None, frequency=None):
+    """Refuse a click that cannot be computed, in one line naming the input.
+
+    ``frequency`` (the sine's, or the actuator's for the envelope) is checked
+    against ``dt`` (:func:`lra_lib.checks.check_sampling`).
+    """
     if not isinstance(network, Network):
         raise TypeError(f"network must be a Network, got {type(network).__name__}")
     if network.coil is None:
@@ -103,6 +115,20 @@ def _check(network: Network, duration, target):
     for name, value, unit in (("duration", duration, "s"), ("target", target, "m")):
         if not (np.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be finite and > 0 {unit}, got {value!r}")
+    low, high = TARGET_RANGE
+    if not low <= target <= high:
+        raise ValueError(f"target {target:g} m: its square (every energy goes as it) "
+                         f"{'under' if target < low else 'over'}flows double precision; the "
+                         f"model is linear: compute at 1e-7 m and scale energies by the target "
+                         f"squared")
+    if dt is not None:
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be finite and > 0 s, got {dt!r}")
+        if duration < MIN_STEPS * dt:
+            raise ValueError(f"a click of {duration:g} s holds fewer than {MIN_STEPS} time "
+                             f"steps of dt = {dt:g} s: lengthen it or lower dt")
+        f = network.actuator_natural_frequency() if frequency is None else frequency
+        check_sampling(float(f), dt, "the click")
 
 
 def _touched_row(system):
@@ -182,7 +208,7 @@ def open_loop_click(network: Network, duration: float, target: float,
         Time step, and the record after the drive for the stop time (by
         default seven time constants of the slowest mode). [s]
     """
-    _check(network, duration, target)
+    _check(network, duration, target, dt, frequency)
     f = float(network.actuator_natural_frequency() if frequency is None else frequency)
     system = network.with_drive("voltage").system()
     t = _record(system, duration, dt, ring_time)
@@ -207,7 +233,7 @@ def overdrive_brake_click(network: Network, duration: float, target: float,
     shape : dict, optional
         ``ratio``, ``overdrive_cycles``, ``brake_cycles`` (:data:`OVERDRIVE`).
     """
-    _check(network, duration, target)
+    _check(network, duration, target, dt, frequency)
     shape = {**OVERDRIVE, **(shape or {})}
     f = float(network.actuator_natural_frequency() if frequency is None else frequency)
     brake_time = shape["brake_cycles"] / f
@@ -295,7 +321,7 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
     magnetic energy ½ L i², counted as ``switch_loss``, so that the balance
     closes to round-off.
     """
-    _check(network, duration, 1.0)
+    _check(network, duration, 1.0, dt, frequency)
     f0 = float(network.actuator_natural_frequency() if frequency is None else frequency)
     driven = network.with_drive("voltage").system()
     free = network.with_drive("force").system()
@@ -308,6 +334,7 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
                       else 0.0 for s in free.states])
     touched = free.signal_vectors([free.roles.perceived_displacement])[0, :free.n_states]
     ring = float(ring_down_time(free)) if ring_time is None else float(ring_time)
+    _record(free, duration, dt, ring)         # refuses a record too long to hold, up front
 
     records, flows, switch = [], {}, 0.0
     state = np.zeros(free.n_states)
@@ -434,7 +461,7 @@ def min_energy_click(network: Network, duration: float, target: float, dt: float
 
     Its copper loss is :func:`copper_loss_limit` up to the record's sampling.
     """
-    _check(network, duration, target)
+    _check(network, duration, target, dt)
     system = network.with_drive("current").system()
     c = _touched_row(system)
     w = gramian(system.a, system.b[:, 0], duration)

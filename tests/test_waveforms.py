@@ -110,3 +110,17 @@ def test_the_closed_loop_finds_the_mode_and_beats_a_mistuned_open_loop(params):
     open_ = click(part, "open-loop", 0.03, 1e-7, frequency=params.f_n)
     assert closed.supply_energy < open_.supply_energy
     assert closed.copper_loss >= closed.copper_loss_limit
+
+
+@pytest.mark.parametrize("kwargs, fragment", [
+    (dict(duration=1e-9), "fewer than 10 time steps"),
+    (dict(target=1e300), "overflows double precision"),
+    (dict(duration=0.2, dt=0.002), "times a period"),
+    (dict(duration=1e5), r"more than 5e\+07"),
+])
+@pytest.mark.parametrize("waveform", ["open-loop", "closed-loop", "min-energy"])
+def test_a_click_that_cannot_be_computed_is_refused_in_one_line(waveform, kwargs, fragment):
+    args = {"duration": 0.02, "target": 1e-7, "dt": 1e-5, **kwargs}
+    with pytest.raises(ValueError, match=fragment):
+        click(networks.draft(LRAParameters()), waveform, args["duration"], args["target"],
+              dt=args["dt"])
