@@ -43,19 +43,25 @@ def test_every_chapter_reads_the_study_parameters():
         assert "study_parameters()" in first.source, name
 
 
+def _run_chapter(monkeypatch, name, settings):
+    """A chapter executed with ``LRA_SET=settings``: its printed text and its glued values."""
+    monkeypatch.setenv(SET_ENV, settings)
+    nb = nbref.read_source(name)
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(nbref.SOURCES)}}).execute()
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
+                     for o in outputs)
+    glued = {o["metadata"]["scrapbook"]["name"]: o["data"]["application/papermill.record/text/plain"]
+             for o in outputs if "scrapbook" in o.get("metadata", {})}
+    return text, glued
+
+
 def test_a_chapter_rerun_with_overrides(monkeypatch):
     # Q1 with a near-immovable case: the LRA's mode moves to f_n itself, and
     # the page says which parameters differ.
-    monkeypatch.setenv(SET_ENV, "m2=1000")
-    nb = nbref.read_source("q1_model")
-    NotebookClient(nb, timeout=300, kernel_name="python3",
-                   resources={"metadata": {"path": str(nbref.SOURCES)}}).execute()
-    text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
-                     for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    text, glued = _run_chapter(monkeypatch, "q1_model", "m2=1000")
     assert "m2 = 1000 kg (draft: 0.225 kg)" in text
-    glued = {o["metadata"]["scrapbook"]["name"]: o["data"]["application/papermill.record/text/plain"]
-             for c in nb.cells if c.cell_type == "code" for o in c.outputs
-             if "scrapbook" in o.get("metadata", {})}
     assert float(glued["f_lra"]) == pytest.approx(150.0, abs=0.01)
 
 
@@ -170,16 +176,9 @@ def test_a_key_given_twice_is_refused():
 def test_a_chapter_rerun_on_a_network_file(monkeypatch):
     # Q2 on the four-body file: the page runs, says which network, and its
     # ledger still closes (the hand behind the skin moves)
-    monkeypatch.setenv(SET_ENV, f"network={nbref.ROOT / 'examples' / 'wrist.toml'}")
-    nb = nbref.read_source("q2_energy_flows")
-    NotebookClient(nb, timeout=300, kernel_name="python3",
-                   resources={"metadata": {"path": str(nbref.SOURCES)}}).execute()
-    text = "\n".join(o.get("data", {}).get("text/markdown", "") + o.get("text", "")
-                     for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    text, glued = _run_chapter(monkeypatch, "q2_energy_flows",
+                               f"network={nbref.ROOT / 'examples' / 'wrist.toml'}")
     assert "wrist.toml" in text
-    glued = {o["metadata"]["scrapbook"]["name"]: o["data"]["application/papermill.record/text/plain"]
-             for c in nb.cells if c.cell_type == "code" for o in c.outputs
-             if "scrapbook" in o.get("metadata", {})}
     assert float(glued["closure_startup"]) < 1e-9          # its three dampers balance
     assert "do not hold" not in text or "closes from rest" not in text
 

@@ -329,6 +329,13 @@ def _real_numbers(p):
 def _hand_numbers(p):
     points = {name: at_mode(name, p.replace(zeta=ZETA_RESONANT))
               for name in ("draft", "kelvin_voigt")}
+
+    def kv_cost(z):
+        """Supply power per squared skin motion, Kelvin-Voigt skin, at its resonant mode."""
+        kv = networks.kelvin_voigt(p.replace(zeta=z), "voltage").system()
+        return float(metrics.supply_per_squared(steady_state(
+            kv, points["kelvin_voigt"].frequency_hz), kv.roles.skin_displacement))
+
     rows = {name: at_mode(name, p).ee for name in ("draft", "kelvin_voigt")}
     k_high = FACTORS["k_skin"].high                    # the sourced range's stiff end
     return {
@@ -336,6 +343,11 @@ def _hand_numbers(p):
                                  f"ee at the mode, ζ = {ZETA_RESONANT:g}, the Kelvin–Voigt "
                                  f"skin (which measured fingertips favour)", "hands",
                                  100.0, "%", ".2f"),
+        "same_frequency_ratio_kv": Number(kv_cost(ZETA_DAMPED) / kv_cost(ZETA_RESONANT), "-",
+                                          f"supply power for the same skin displacement at "
+                                          f"the mode, ζ = {ZETA_DAMPED:g} over ζ = "
+                                          f"{ZETA_RESONANT:g}, the Kelvin–Voigt skin", "hands",
+                                          digits=",.0f"),
         "eta_resonant_kv": Number(points["kelvin_voigt"].supply_to_skin_efficiency, "-",
                                   f"supply to skin at the mode, ζ = {ZETA_RESONANT:g}, the "
                                   f"Kelvin–Voigt skin", "hands", 100.0, "%", ".2f"),
