@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from .checks import check_memory
+from .checks import at_stop, check_memory
 from .draft import DT, draft_point
 from .drives import make_drive, time_grid
 from .parameters import LRAParameters
@@ -41,16 +41,21 @@ class busy:
 
         self.procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
                       for _ in range(self.n)]
+        self._done = at_stop(self._kill)         # stopped by a signal: no orphans left
         if self.n:
             time.sleep(1.0)                      # let them take their cores
         return self
 
     def __exit__(self, *exc):
+        self._kill()
+        self._done()
+        return False
+
+    def _kill(self):
         for p in self.procs:
             p.kill()
         for p in self.procs:
             p.wait()
-        return False
 
 
 def _seed_study(params, npar, cycles, drive, experiment, progress):

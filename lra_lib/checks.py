@@ -273,3 +273,29 @@ def check_finite(values: dict, what: str) -> None:
         if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
             raise ValueError(f"{what}: {name} is not finite in double precision (an amplitude "
                              f"or parameter too large or too small)")
+
+
+#: What a command stopped by a signal undoes before it exits at once (a file
+#: being written, a process started): callables, run last registered first.
+_AT_STOP: list = []
+
+
+def at_stop(undo):
+    """Register ``undo()`` to run if the command is stopped by a signal; returns a
+    callable that unregisters it (call it once the work is done)."""
+    _AT_STOP.append(undo)
+
+    def done():
+        if undo in _AT_STOP:
+            _AT_STOP.remove(undo)
+    return done
+
+
+def run_stop_actions() -> None:
+    """Run every registered undo (each once; an error in one does not stop the rest)."""
+    while _AT_STOP:
+        undo = _AT_STOP.pop()
+        try:
+            undo()
+        except Exception:          # noqa: BLE001 - stopping anyway: undo what can be undone
+            pass

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .checks import at_stop
+
 __all__ = ["atomic_write", "atomic_write_all", "check_space", "check_writable", "UNIT_SUFFIXES",
            "suffixed", "save_dataset", "load_dataset", "DATASET_FORMATS"]
 
@@ -86,6 +88,7 @@ def atomic_write(path, write) -> Path:
     fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
                                prefix=f".{path.name}.", suffix=path.suffix)
     os.close(fd)
+    done = at_stop(lambda: _remove(tmp))          # a signal stopping us removes it
     try:
         write(tmp)
         # a temporary file is private; the file it becomes is as any other new file
@@ -95,7 +98,14 @@ def atomic_write(path, write) -> Path:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    finally:
+        done()
     return path
+
+
+def _remove(tmp):
+    if os.path.exists(tmp):
+        os.unlink(tmp)
 
 
 def atomic_write_all(writers) -> list:
@@ -109,13 +119,14 @@ def atomic_write_all(writers) -> list:
     ----------
     writers : dict of path -> callable
     """
-    done = []
+    done, undos = [], []
     try:
         for path, write in writers.items():
             path = Path(path)
             fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
                                        prefix=f".{path.name}.", suffix=path.suffix)
             os.close(fd)
+            undos.append(at_stop(lambda tmp=tmp: _remove(tmp)))
             done.append((tmp, path))
             write(tmp)
             os.chmod(tmp, 0o666 & ~_UMASK)
@@ -126,6 +137,9 @@ def atomic_write_all(writers) -> list:
             if os.path.exists(tmp):
                 os.unlink(tmp)
         raise
+    finally:
+        for undo in undos:
+            undo()
     return [path for _, path in done]
 
 

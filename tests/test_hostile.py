@@ -356,6 +356,37 @@ def test_a_stopped_sweep_leaves_no_file(tmp_path, sig, code, word):
     assert not list(tmp_path.iterdir())
 
 
+def test_an_interrupted_loaded_bench_leaves_no_busy_process():
+    """Ctrl-C during ``lra bench --load 2``: one line, status 130, and the busy
+    processes it started are gone (the command exits without unwinding)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    lra = str(Path(sys.executable).with_name("lra"))
+    proc = subprocess.Popen([lra, "bench", "--load", "2"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    children = lambda: subprocess.run(                               # noqa: E731
+        ["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    try:
+        deadline = time.monotonic() + 30
+        while len(children()) < 2:                  # the busy processes have started
+            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
+            time.sleep(0.1)
+        started = children()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130 and "interrupted" in err.strip().splitlines()[-1]
+    time.sleep(0.5)
+    alive = [pid for pid in started if Path(f"/proc/{pid}").exists()
+             and "while True" in Path(f"/proc/{pid}/cmdline").read_text(errors="replace")]
+    assert not alive
+
+
 def test_a_csv_and_its_sidecar_are_written_together(tmp_path, capsys, monkeypatch):
     import resource
 

@@ -97,12 +97,18 @@ def _error(message) -> int:
     return 2
 
 
-class _Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that every file being written is cleaned up."""
+def _on_signal(signum, frame):
+    """SIGINT or SIGTERM: remove the files being written and exit at once.
 
-
-def _on_sigterm(signum, frame):
-    raise _Terminated
+    Unwinding instead (raising in the main thread) can stall: the signal may
+    land while a lock is held (h5py's, Dask's) that the unwinding needs.
+    """
+    checks = sys.modules.get("lra_lib.checks")
+    if checks is not None:                     # the files being written, the processes started
+        checks.run_stop_actions()
+    if signum == signal.SIGINT:
+        _stop(130, "interrupted; no file was left half-written")
+    _stop(143, "terminated; no file was left half-written")
 
 
 def _stop(code: int, what: str) -> int:
@@ -122,17 +128,23 @@ def main(argv=None) -> int:
     listed under ``warnings`` in the JSON). Ctrl-C stops it with one line and
     status 130, SIGTERM with status 143; either removes the file being written.
     """
+    handled = [signal.SIGTERM, signal.SIGINT] + (
+        [signal.SIGXFSZ] if hasattr(signal, "SIGXFSZ") else [])
+    before = {}
     if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _on_sigterm)
+        before = {sig: signal.getsignal(sig) for sig in handled}
+        signal.signal(signal.SIGTERM, _on_signal)
+        signal.signal(signal.SIGINT, _on_signal)
         if hasattr(signal, "SIGXFSZ"):
             # a file-size limit makes a write fail (and be cleaned up), not kill us
             signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:
         return _main(argv)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:           # run outside the main thread: no handler of ours
         return _stop(130, "interrupted; no file was left half-written")
-    except _Terminated:
-        return _stop(143, "terminated; no file was left half-written")
+    finally:
+        for sig, handler in before.items():      # a caller's own handlers, back
+            signal.signal(sig, handler)
 
 
 def _main(argv=None) -> int:
