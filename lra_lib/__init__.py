@@ -19,7 +19,7 @@ names below load when first used, so that ``import lra_lib`` stays light.
 
 import importlib
 
-__all__ = ["LRAParameters", "ParameterBatch", "Body", "Spring", "Damper", "Actuator", "Coil",
+__all__ = ["LRAParameters", "ParameterBatch", "Body", "RigidBody", "Spring", "Damper", "Actuator", "Coil",
            "Connection", "Network", "NETWORKS", "LinearSystem", "Trajectory", "EnergyLedger",
            "energy_ledger", "SteadyState", "steady_state", "modes", "load_network",
            "closed_forms", "drives", "haptics", "ledger", "metrics", "model", "moments",
@@ -29,7 +29,7 @@ __all__ = ["LRAParameters", "ParameterBatch", "Body", "Spring", "Damper", "Actua
 #: so that ``import lra_lib`` (and the ``lra`` command's start) stays light.
 _NAMES = {
     "LRAParameters": "parameters", "ParameterBatch": "parameters",
-    "Body": "network", "Spring": "network", "Damper": "network", "Actuator": "network",
+    "Body": "network", "RigidBody": "network", "Spring": "network", "Damper": "network", "Actuator": "network",
     "Coil": "network", "Connection": "network", "Network": "network",
     "NETWORKS": "networks", "LinearSystem": "system", "Trajectory": "simulate",
     "EnergyLedger": "ledger", "energy_ledger": "ledger", "SteadyState": "steady",

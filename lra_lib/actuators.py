@@ -72,6 +72,10 @@ class Datasheet:
     jig_mass : float
         The jig's mass. [kg]
     source : str
+    current_typical_rms : float, optional
+        Typical current at f0, where a datasheet of the part states one. [A]
+    current_source : str
+        Where the typical current is from.
     """
 
     name: str
@@ -84,6 +88,8 @@ class Datasheet:
     fall_max: float
     jig_mass: float
     source: str
+    current_typical_rms: float | None = None
+    current_source: str = ""
 
 
 #: The Jinlong Machinery G1040003D, a 10 mm coin LRA (parameters.md).
@@ -93,38 +99,60 @@ G1040003D = Datasheet(
     fall_max=0.050, jig_mass=0.100,
     source="Jinlong Machinery G1040003D datasheet REV.00 (2019-04-27), in "
            "sparkfun/SparkFun_Qwiic_Haptic_Driver_DA7280_Arduino_Library, "
-           "Documentation/G1040003D.pdf")
+           "Documentation/G1040003D.pdf",
+    current_typical_rms=0.145,
+    current_source="the same part sold as the Vybronics VG1040003D: 2.5 V rms, 145 mA "
+                   "typical (vendor datasheet as quoted on TI's E2E forum)")
 
 
-def _closed_form(m1, q_total, acceleration, f0, voltage_rms, resistance, inductance, jig_mass):
-    """A first guess: the single-resonance relations of the module docstring."""
+#: The jig's signal a datasheet's acceleration is: the accelerometer's, beside the LRA.
+SENSOR = "a_block_sensor"
+
+
+def _guess(m1, acceleration, f0, voltage_rms, resistance, jig_mass, q_total=None,
+           current_rms=None):
+    """A first guess: the single-resonance relations of the module docstring, with
+    the jig's mass the one the LRA meets at its point."""
     w0 = 2 * np.pi * f0
     f_n = f0 / np.sqrt(1 + m1 / jig_mass)
-    bl = acceleration * jig_mass * resistance / (q_total * voltage_rms)
-    b_total = m1 * jig_mass / (m1 + jig_mass) * w0 / q_total
-    b = b_total - bl**2 / resistance
+    m_r = m1 * jig_mass / (m1 + jig_mass)
+    if q_total is not None:
+        bl = acceleration * jig_mass * resistance / (q_total * voltage_rms)
+        b = m_r * w0 / q_total - bl**2 / resistance
+    else:
+        # the current at resonance V / (R_e + Bl^2 / b) fixes rho = Bl^2 / (R_e b)
+        rho = voltage_rms / (resistance * current_rms) - 1
+        if rho <= 0:
+            return f_n, -1.0, float("nan")
+        bl = w0 * m_r * rho * voltage_rms / (acceleration * (1 + rho) * jig_mass)
+        b = bl**2 / (resistance * rho)
     k1 = (2 * np.pi * f_n) ** 2 * m1
     return f_n, b / (2 * np.sqrt(k1 * m1)), bl
 
 
-def identify(m1: float, q_total: float, acceleration_grms: float,
+def identify(m1: float, q_total: float | None, acceleration_grms: float,
              datasheet: Datasheet = G1040003D, inductance: float = 1.0e-4,
-             stroke_limit: float = 1.0e-3, params: LRAParameters | None = None) -> LRAParameters:
-    """The actuator's parameters on the jig: f_n, zeta and Bl from m1, Q and the acceleration.
+             stroke_limit: float = 1.0e-3, params: LRAParameters | None = None, *,
+             current_arms: float | None = None) -> LRAParameters:
+    """The actuator's parameters on the jig: f_n, zeta and Bl from m1, the
+    acceleration, and the current at f0 (or the total Q).
 
-    The jig network (voltage drive) is solved so that its LRA mode lies at
-    the datasheet's f0 with total quality factor ``q_total`` (the mode's
-    eigenvalue, electrical damping included), and the block's acceleration
-    at f0 under the rated voltage is ``acceleration_grms``.
+    The jig network (voltage drive; the block turns as well as translates) is
+    solved so that its LRA mode lies at the datasheet's f0, the
+    accelerometer's acceleration at f0 under the rated voltage is
+    ``acceleration_grms``, and either the coil's current there is
+    ``current_arms`` or the mode's total quality factor (its eigenvalue,
+    electrical damping included) is ``q_total``.
 
     Parameters
     ----------
     m1 : float
         Moving mass, free within the datasheet. [kg]
-    q_total : float
-        Total quality factor of the mode. [-]
+    q_total : float or None
+        Total quality factor of the mode; None when ``current_arms`` is
+        given. [-]
     acceleration_grms : float
-        The block's acceleration at f0 at the rated voltage. [G rms]
+        The accelerometer's acceleration at f0 at the rated voltage. [G rms]
     datasheet : Datasheet
     inductance : float
         Coil inductance (not on the datasheet; a driver's range is 20 uH to
@@ -132,24 +160,37 @@ def identify(m1: float, q_total: float, acceleration_grms: float,
     stroke_limit : float
         The stroke the housing allows (an assumption). [m]
     params : LRAParameters, optional
-        The rest (the case, the skin, the jig's foam); the draft's by default.
+        The rest (the case, the skin, the jig's foam and geometry); the
+        draft's by default.
+    current_arms : float, optional
+        The coil's current at f0 at the rated voltage. [A rms]
 
     Raises
     ------
     ValueError
-        If no positive mechanical damping meets the targets (the coil alone
-        damps more than ``q_total`` allows), or the solve fails.
+        If neither or both of ``q_total`` and ``current_arms`` are given, if
+        no positive mechanical damping meets the targets (the coil alone damps
+        more than they allow), or the solve fails.
     """
+    if (q_total is None) == (current_arms is None):
+        raise ValueError("give exactly one of q_total and current_arms")
     base = (LRAParameters() if params is None else params).replace(
         m1=m1, r_e=datasheet.resistance, l_e=inductance, m_jig=datasheet.jig_mass,
         stroke_limit=stroke_limit)
     accel = acceleration_grms * STANDARD_GRAVITY
-    f_n, zeta, bl = _closed_form(m1, q_total, accel, datasheet.f0, datasheet.voltage_rms,
-                                 datasheet.resistance, inductance, datasheet.jig_mass)
-    if zeta <= 0:
-        raise ValueError(f"a total Q of {q_total:g} at {acceleration_grms:g} G needs Bl = {bl:.3g} "
-                         f"N/A, whose electrical damping alone exceeds it with m1 = {m1:g} kg: "
-                         f"raise m1 or Q")
+    at_point = jig(base, "voltage").effective_mass("block.lra")
+    f_n, zeta, bl = _guess(m1, accel, datasheet.f0, datasheet.voltage_rms,
+                           datasheet.resistance, float(at_point), q_total, current_arms)
+    target = (f"a total Q of {q_total:g}" if current_arms is None
+              else f"{1e3 * current_arms:g} mA rms")
+    if not zeta > 0 and current_arms is None:
+        raise ValueError(f"{target} at {acceleration_grms:g} G leaves no positive mechanical "
+                         f"damping with m1 = {m1:g} kg: the coil alone damps more (raise m1 "
+                         f"or Q)")
+    if not zeta > 0:
+        limit = datasheet.voltage_rms / datasheet.resistance
+        raise ValueError(f"a current of {target} leaves no positive mechanical damping: the "
+                         f"current at resonance is below V/R_e = {1e3 * limit:.3g} mA rms")
 
     def residual(x):
         fn, z, b = np.exp(x)
@@ -157,26 +198,27 @@ def identify(m1: float, q_total: float, acceleration_grms: float,
         system = jig(p, "voltage").system()
         m = modes(system)
         s = steady_state(system, datasheet.f0, datasheet.voltage_rms * np.sqrt(2))
-        a = float(s.amplitude("a_block")) / np.sqrt(2)
-        return [m.lra_frequency_hz / datasheet.f0 - 1, m.lra_damping_ratio * 2 * q_total - 1,
-                a / accel - 1]
+        a = float(s.amplitude(SENSOR)) / np.sqrt(2)
+        third = (m.lra_damping_ratio * 2 * q_total - 1 if current_arms is None
+                 else float(s.amplitude("current")) / np.sqrt(2) / current_arms - 1)
+        return [m.lra_frequency_hz / datasheet.f0 - 1, a / accel - 1, third]
 
     sol = scipy.optimize.least_squares(residual, np.log([f_n, zeta, bl]), xtol=1e-14,
                                        ftol=1e-14, gtol=1e-14)
     if not sol.success or np.max(np.abs(sol.fun)) > 1e-9:
-        raise ValueError(f"no actuator meets f0 = {datasheet.f0:g} Hz, Q = {q_total:g} and "
+        raise ValueError(f"no actuator meets f0 = {datasheet.f0:g} Hz, {target} and "
                          f"{acceleration_grms:g} G with m1 = {m1:g} kg")
     fn, z, b = np.exp(sol.x)
     return base.replace(f_n=float(fn), zeta=float(z), bl=float(b))
 
 
-#: The documented point for the G1040003D: a 3 g moving mass (a tungsten
-#: slug the size of the coin: the top of what it can hold), a total Q of 5
-#: (inside what the band edges and the timing allow), 1.9 G at f0 (a margin
-#: over the datasheet's 1.8), L_e = 0.1 mH (inside the driver's range), and a
-#: stroke limit of 1 mm (the slug's free travel in a 4 mm-high coin, assumed).
-G1040003D_POINT = dict(m1=0.003, q_total=5.0, acceleration_grms=1.9, inductance=1.0e-4,
-                       stroke_limit=1.0e-3)
+#: The documented point for the G1040003D: a 1.5 g moving mass, 1.9 G at f0 on
+#: the accelerometer (a margin over the datasheet's 1.8), the 145 mA rms
+#: typical current of the same part sold as the VG1040003D, L_e = 0.1 mH
+#: (inside the driver's range), and a stroke limit of 1 mm (the slug's free
+#: travel in a 4 mm-high coin, assumed).
+G1040003D_POINT = dict(m1=0.0015, q_total=None, acceleration_grms=1.9, current_arms=0.145,
+                       inductance=1.0e-4, stroke_limit=1.0e-3)
 
 
 def actuator(name: str, params: LRAParameters | None = None) -> LRAParameters:
@@ -301,8 +343,8 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
     t = time_grid(on + max(12 * tau, 40 / f), dt)
     u = np.where(t < on, amp * np.sin(2 * np.pi * f * t), 0.0)
     traj = simulate(system, t, u)
-    env = envelope(traj["a_block"], dt, f)
-    steady = float(s.amplitude("a_block"))
+    env = envelope(traj[SENSOR], dt, f)
+    steady = float(s.amplitude(SENSOR))
     rise = float(t[np.argmax(env >= 0.5 * steady)])
     after = t >= on
     above = env[after] >= 0.1 * steady

@@ -14,6 +14,9 @@ skin's::
     [bodies]                       # name = mass [kg], or a table
     lra = 0.005
     case = { m = 0.225, description = "the phone's case" }
+    # a body that also turns: its moment of inertia i [kg m^2] and points at
+    # lever arms [m] from its centre; elements attach to "block.lra"
+    # block = { m = 0.1, i = 9.375e-5, points = { lra = 0.0395, foot = -0.03 } }
 
     [[springs]]
     name = "lra_spring"
@@ -58,7 +61,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from .network import Actuator, Body, Coil, Connection, Damper, Network, Spring
+from .network import Actuator, Body, Coil, Connection, Damper, Network, RigidBody, Spring
 
 __all__ = ["load_network", "network_from_toml", "GROUND", "SUFFIX"]
 
@@ -70,7 +73,7 @@ SUFFIX = ".toml"
 _TOP = {"network", "bodies", "springs", "dampers", "actuator", "coil", "skin", "connections"}
 _KEYS = {
     "network": {"name", "description", "drive"},
-    "body": {"m", "description"},
+    "body": {"m", "i", "points", "description"},
     "springs": {"name", "between", "k", "description"},
     "dampers": {"name", "between", "b", "description"},
     "actuator": {"between", "stroke_limit"},
@@ -151,10 +154,24 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
                 raise at.error(where, "no mass: give m = ... [kg]")
             mass = _number(at, where, "m", value["m"], "kg")
             text_ = _text(at, where, value, "description", "")
+            if "i" in value or "points" in value:
+                if "i" not in value:
+                    raise at.error(where, "a body with points also turns: give its moment of "
+                                          "inertia i = ... [kg m^2]")
+                inertia = _number(at, where, "i", value["i"], "kg m^2")
+                raw_points = value.get("points", {})
+                if not isinstance(raw_points, dict):
+                    raise at.error(where, "points must be a table of name = lever arm [m]")
+                arms = {k: _number(at, f"{where}.points", k, v, "m")
+                        for k, v in raw_points.items()}
+                bodies.append(_make(at, where, lambda: RigidBody(body, mass, inertia, arms,
+                                                                 text_)))
+                continue
         else:
             mass, text_ = _number(at, where, "m", value, "kg"), ""
         bodies.append(_make(at, where, lambda: Body(body, mass, text_)))
     names = {b.name for b in bodies}
+    places = set(names) | {f"{b.name}.{p}" for b in bodies for p, _ in getattr(b, "points", ())}
 
     def ends(where, item, field="between"):
         pair = item.get(field)
@@ -163,9 +180,9 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
             raise at.error(where, f"{field} must be two names, e.g. [\"lra\", \"case\"], "
                                   f"got {pair!r}")
         for end in pair:
-            if end != GROUND and end not in names:
-                raise at.error(where, f"{field}: {end!r} is not a body (bodies: "
-                                      f"{', '.join(sorted(names))}, or {GROUND!r})")
+            if end != GROUND and end not in places:
+                raise at.error(where, f"{field}: {end!r} is not a body or a point (places: "
+                                      f"{', '.join(sorted(places))}, or {GROUND!r})")
         a, b = pair
         if a == b:
             raise at.error(where, f"{field}: {a!r} twice; it joins two different bodies "
@@ -235,10 +252,10 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
                                          f"{', '.join(d.name for d in dampers) or 'none'})")
         skin = tuple(flows)
         skin_body = _text(at, "[skin]", raw_skin, "body", elements[skin[0]].a)
-        if skin_body not in names:
+        if skin_body not in places:
             raise at.error("[skin]", f"body: {skin_body!r} is not a body")
         touched = _text(at, "[skin]", raw_skin, "touched", None)
-        if touched is not None and touched not in names:
+        if touched is not None and touched not in places:
             raise at.error("[skin]", f"touched: {touched!r} is not a body")
 
     connections = []

@@ -4,6 +4,10 @@ An actuator in a hand, a test jig or any other lumped mechanical model is a
 list of elements:
 
 * :class:`Body`: a named mass moving along one axis, positive one way;
+* :class:`RigidBody`: a body that also turns (a small angle, about an axis
+  normal to the network's), with named points at stated lever arms: a
+  point ``"<body>.<point>"`` moves :math:`x + d\,\theta`, and any element
+  may attach to it;
 * :class:`Spring` and :class:`Damper`: between two bodies, or between a body
   and the ground (``b=None``);
 * :class:`Actuator`: the force pair of an actuator, ``-f`` on its moving mass
@@ -19,9 +23,11 @@ list of elements:
 .. math:: M\ddot q + C\dot q + K q = g\,f,\qquad
           V = R_e i + L_e \frac{di}{dt} + Bl\, g^T \dot q \ \text{(voltage drive)},
 
-with :math:`g` = −1 at the moving mass and +1 at the housing, as a first-order
-system with states ``[x_b, v_b for each body b in order] (+ i)``, and every
-energy flow and store as a named quadratic form:
+with :math:`g` = −1 at the moving mass and +1 at the housing (on a rigid
+body's point, :math:`g` also has the lever arm on its rotation), as a
+first-order system with states ``[x_b, v_b (, theta_b, omega_b) for each body
+b in order] (+ i)``, and every energy flow and store as a named quadratic
+form:
 
 =======================  ================================================  ======
 flow or store            power or energy                                   kind
@@ -33,6 +39,7 @@ flow or store            power or energy                                   kind
 ``supply``               the supply's power :math:`V i` (coil)             flow
 ``copper_loss``          :math:`R_e i^2` (coil)                            flow
 ``kinetic_<body>``       :math:`\tfrac12 m v^2`                            store
+``rotational_<body>``    :math:`\tfrac12 I \omega^2` (rigid body)          store
 ``potential_<spring>``   :math:`\tfrac12 k\,\Delta x^2`                    store
 ``magnetic``             :math:`\tfrac12 L_e i^2` (coil)                   store
 =======================  ================================================  ======
@@ -55,7 +62,7 @@ import numpy as np
 
 from .system import INPUT_UNITS, LinearSystem, Roles, Terms
 
-__all__ = ["Body", "Spring", "Damper", "Actuator", "Coil", "Connection", "Network",
+__all__ = ["Body", "RigidBody", "Spring", "Damper", "Actuator", "Coil", "Connection", "Network",
            "DRIVES", "ELEMENT_FIELDS"]
 
 #: The drives a network can have: what its input prescribes.
@@ -63,7 +70,7 @@ DRIVES = tuple(INPUT_UNITS)
 
 #: Each kind of element's values as ``NAME.FIELD``: field -> (attribute, unit).
 ELEMENT_FIELDS = {
-    "body": {"m": ("mass", "kg")},
+    "body": {"m": ("mass", "kg"), "i": ("inertia", "kg m^2")},
     "spring": {"k": ("stiffness", "N/m")},
     "damper": {"b": ("damping", "N s/m")},
     "coil": {"r_e": ("resistance", "ohm"), "l_e": ("inductance", "H"),
@@ -115,6 +122,64 @@ class Body:
 
 
 @dataclass(frozen=True, eq=False)
+class RigidBody:
+    """A body that translates along the network's axis and turns about an axis normal to it.
+
+    Its coordinates are the translation x of its centre of mass and a small
+    rotation theta about it. A point at lever arm ``d`` (its offset from the
+    centre, normal to both axes) moves :math:`x + d\\,\\theta`; springs,
+    dampers, the actuator and connections attach to ``"<name>.<point>"``
+    (or to ``"<name>"``, the centre). Its stores are ``kinetic_<name>``,
+    :math:`\\tfrac12 m v^2`, and ``rotational_<name>``,
+    :math:`\\tfrac12 I \\omega^2`.
+
+    Attributes
+    ----------
+    name : str
+        Names its states ``x_<name>`` [m], ``v_<name>`` [m/s],
+        ``theta_<name>`` [rad] and ``omega_<name>`` [rad/s], and each
+        point's signals ``x_<name>_<point>`` (``v_``, ``a_``).
+    mass : float or ndarray
+        > 0. [kg]
+    inertia : float or ndarray
+        Moment of inertia about the centre of mass, for the rotation; > 0.
+        [kg m^2]
+    points : mapping of str -> float or ndarray
+        Point name -> lever arm from the centre of mass (an array makes a
+        batch). [m]
+    description : str
+    """
+
+    name: str
+    mass: object
+    inertia: object
+    points: tuple = ()
+    description: str = ""
+
+    def __post_init__(self):
+        _values(f"mass of body {self.name!r}", self.mass, "positive", "kg")
+        _values(f"inertia of body {self.name!r}", self.inertia, "positive", "kg m^2")
+        items = tuple(self.points.items()) if isinstance(self.points, dict) else tuple(
+            tuple(p) for p in self.points)
+        for point, arm in items:
+            if not (isinstance(point, str) and point.isidentifier()):
+                raise ValueError(f"a point of body {self.name!r} must be named by an "
+                                 f"identifier, got {point!r}")
+            _values(f"lever arm of point {self.name}.{point}", arm, "", "m")
+        _unique([p for p, _ in items], f"point of body {self.name!r}")
+        object.__setattr__(self, "points", tuple(
+            (p, np.asarray(a, dtype=float) if np.ndim(a) else float(a)) for p, a in items))
+
+    def arm(self, point: str) -> float:
+        """The lever arm of a point. [m]"""
+        for name, arm in self.points:
+            if name == point:
+                return arm
+        known = ", ".join(p for p, _ in self.points) or "none"
+        raise ValueError(f"body {self.name!r} has no point {point!r} (points: {known})")
+
+
+@dataclass(frozen=True, eq=False)
 class Spring:
     """A linear spring between bodies ``a`` and ``b`` (``b=None``: the ground).
 
@@ -123,7 +188,8 @@ class Spring:
     name : str
         Names its store ``potential_<name>``.
     a, b : str or None
-        The bodies it joins.
+        The bodies it joins, or points ``"<body>.<point>"`` of a
+        :class:`RigidBody`.
     stiffness : float or ndarray
         >= 0. [N/m]
     description : str
@@ -148,7 +214,8 @@ class Damper:
     name : str
         Names its flow, the power it dissipates.
     a, b : str or None
-        The bodies it joins.
+        The bodies it joins, or points ``"<body>.<point>"`` of a
+        :class:`RigidBody`.
     damping : float or ndarray
         >= 0. [N s/m]
     description : str
@@ -255,6 +322,10 @@ class Network:
         grasped object); by default the body of the ``skin_input``
         connection (the case of a phone), else ``skin_motion``.
     description : str
+    aliases : tuple of (str, tuple of (str, float))
+        Old value names kept working: ``(old, ((new, share), ...))`` sets
+        each new value to ``share`` times the old one's, with a
+        deprecation warning (e.g. the jig's one foam spring, now two).
 
     Raises
     ------
@@ -276,30 +347,38 @@ class Network:
     skin_motion: str | None = None
     description: str = ""
     touched: str | None = None
+    aliases: tuple = ()
 
     def __post_init__(self):
-        for attr in ("bodies", "springs", "dampers", "connections", "skin"):
+        for attr in ("bodies", "springs", "dampers", "connections", "skin", "aliases"):
             object.__setattr__(self, attr, tuple(getattr(self, attr)))
         names = [b.name for b in self.bodies]
         if not names:
             raise ValueError("a network needs at least one body")
         _unique(names, "body")
+        places = self.places
+        listed = ", ".join(places)
+
+        def check_place(where, place):
+            if place not in places:
+                raise ValueError(f"{where} {place!r}, which is not a body or a rigid body's "
+                                 f"point (places: {listed})")
+
         elements = [e.name for e in self.springs + self.dampers]
         _unique(elements, "spring or damper")
         for e in self.springs + self.dampers:
             kind = "spring" if isinstance(e, Spring) else "damper"
             for end in (e.a, e.b):
-                if end is not None and end not in names:
-                    raise ValueError(f"{kind} {e.name!r} joins {end!r}, which is not a body "
-                                     f"(bodies: {', '.join(names)})")
-            if e.a is None or e.a == e.b:
+                if end is not None:
+                    check_place(f"{kind} {e.name!r} joins", end)
+            if e.a is None or e.a == e.b or (
+                    e.b is not None and self.body_of(e.a) == self.body_of(e.b)):
                 raise ValueError(f"{kind} {e.name!r} must join a body to another body or "
                                  f"to the ground (b=None)")
         act = self.actuator
         for end in (act.moving, act.housing):
-            if end not in names:
-                raise ValueError(f"the actuator acts on {end!r}, which is not a body")
-        if act.moving == act.housing:
+            check_place("the actuator acts on", end)
+        if self.body_of(act.moving) == self.body_of(act.housing):
             raise ValueError("the actuator's moving mass and housing must be two bodies")
         if self.drive not in DRIVES:
             raise ValueError(f"drive must be one of {', '.join(DRIVES)}, got {self.drive!r}")
@@ -310,13 +389,13 @@ class Network:
         for name in self.skin:
             if name not in dampers:
                 raise ValueError(f"skin names {name!r}, which is not a damper")
-        if self.skin_motion is not None and self.skin_motion not in names:
-            raise ValueError(f"skin_motion {self.skin_motion!r} is not a body")
-        if self.touched is not None and self.touched not in names:
-            raise ValueError(f"touched {self.touched!r} is not a body")
+        if self.skin_motion is not None and self.skin_motion not in places:
+            raise ValueError(f"skin_motion {self.skin_motion!r} is not a body (or a point)")
+        if self.touched is not None and self.touched not in places:
+            raise ValueError(f"touched {self.touched!r} is not a body (or a point)")
         attached = {e.name: e for e in self.springs + self.dampers}
         for c in self.connections:
-            if c.body not in names:
+            if c.body not in places:
                 raise ValueError(f"connection {c.name!r} is at {c.body!r}, which is not a body")
             for el in c.elements:
                 if el not in attached or c.body not in (attached[el].a, attached[el].b):
@@ -338,6 +417,31 @@ class Network:
                 return c.body
         return self.skin_motion
 
+    @property
+    def places(self) -> tuple:
+        """Every place an element can attach to: each body's name, and each rigid
+        body's points as ``"<body>.<point>"``."""
+        out = []
+        for b in self.bodies:
+            out.append(b.name)
+            out += [f"{b.name}.{p}" for p, _ in getattr(b, "points", ())]
+        return tuple(out)
+
+    def body_of(self, place: str) -> str:
+        """The body a place belongs to: ``"block.lra"`` -> ``"block"``."""
+        return str(place).partition(".")[0]
+
+    @property
+    def coordinates(self) -> tuple:
+        """The generalised coordinates, in state order: ``(body, "x")`` for each
+        body's translation and ``(body, "theta")`` for a rigid body's rotation."""
+        out = []
+        for b in self.bodies:
+            out.append((b.name, "x"))
+            if isinstance(b, RigidBody):
+                out.append((b.name, "theta"))
+        return tuple(out)
+
     # -------------------------------------------------------------- variants
     def with_drive(self, drive: str) -> "Network":
         """The same network driven by a force, a current or a voltage."""
@@ -348,7 +452,7 @@ class Network:
 
         Parameters
         ----------
-        *elements : Body, Spring, Damper or Connection
+        *elements : Body, RigidBody, Spring, Damper or Connection
             Appended to their kind's tuple (bodies after the existing ones).
         name : str, optional
             The new network's name; the same by default.
@@ -357,13 +461,13 @@ class Network:
             replaced tuple of bodies, springs, dampers or connections is the one
             ``elements`` are appended to.
         """
-        kinds = {Body: "bodies", Spring: "springs", Damper: "dampers",
+        kinds = {Body: "bodies", RigidBody: "bodies", Spring: "springs", Damper: "dampers",
                  Connection: "connections"}
         new = {v: list(changes.pop(v, getattr(self, v))) for v in kinds.values()}
         for e in elements:
             if type(e) not in kinds:
-                raise ValueError(f"cannot add {e!r}: elements are Body, Spring, Damper, "
-                                 f"Connection")
+                raise ValueError(f"cannot add {e!r}: elements are Body, RigidBody, Spring, "
+                                 f"Damper, Connection")
             new[kinds[type(e)]].append(e)
         return dataclasses.replace(self, name=self.name if name is None else name,
                                    **{k: tuple(v) for k, v in new.items()}, **changes)
@@ -378,7 +482,8 @@ class Network:
     def values(self) -> dict:
         """Every element's value by ``NAME.FIELD``, e.g. ``{"case.m": 0.225, ...}``. [SI]
 
-        Bodies give ``<body>.m`` [kg], springs ``<spring>.k`` [N/m], dampers
+        Bodies give ``<body>.m`` [kg] (a rigid body also ``<body>.i``
+        [kg m^2]), springs ``<spring>.k`` [N/m], dampers
         ``<damper>.b`` [N s/m], the coil ``coil.r_e`` [ohm], ``coil.l_e`` [H]
         and ``coil.bl`` [N/A], and the actuator ``actuator.stroke_limit`` [m]
         (when it states one). These are the names ``--set`` and
@@ -388,7 +493,7 @@ class Network:
         for kind, items in ELEMENT_FIELDS.items():
             for e in self._elements(kind):
                 for f, (attr, _) in items.items():
-                    value = getattr(e, attr)
+                    value = getattr(e, attr, None)
                     if value is not None:
                         out[f"{e.name if kind not in SINGLE else kind}.{f}"] = value
         return out
@@ -415,14 +520,34 @@ class Network:
             return f"the {kind}'s {attr.replace('_', ' ')}"
         return f"{attr} of {kind} {element.name!r}"
 
+    def _unaliased(self, changes) -> dict:
+        """``changes`` with old value names (:attr:`aliases`) replaced by the new ones."""
+        import warnings
+
+        table = dict(self.aliases)
+        out = {}
+        for name, value in dict(changes).items():
+            if name not in table:
+                out[name] = value
+                continue
+            news = table[name]
+            warnings.warn(f"{name} is deprecated: it sets {' and '.join(n for n, _ in news)}",
+                          DeprecationWarning, stacklevel=3)
+            for new, share in news:
+                out[new] = share * np.asarray(value, dtype=float)[()]
+        return out
+
     def _locate(self, name):
-        """(kind, element, unit, attribute) of ``NAME.FIELD``."""
+        """(kind, element, unit, attribute) of ``NAME.FIELD`` (an alias: its first new one)."""
+        name = dict(self.aliases).get(name, ((name, 1.0),))[0][0]
         element, dot, f = str(name).rpartition(".")
         if dot:
             for kind, items in ELEMENT_FIELDS.items():
                 if f not in items:
                     continue
                 for e in self._elements(kind):
+                    if not hasattr(e, items[f][0]):
+                        continue
                     if (kind in SINGLE and element == kind) or getattr(e, "name", None) == element:
                         attr, unit = items[f]
                         return kind, e, unit, attr
@@ -444,7 +569,7 @@ class Network:
             message names the element and the field).
         """
         replaced = {}
-        for name, value in dict(changes).items():
+        for name, value in self._unaliased(changes).items():
             kind, element, _, attr = self._locate(name)
             value = np.asarray(value, dtype=float) if np.ndim(value) else float(value)
             key = (kind, id(element))
@@ -480,8 +605,23 @@ class Network:
             raise ValueError(f"network {self.name!r}: no spring joins the actuator's moving "
                              f"mass {act.moving!r} to its housing {act.housing!r}, so it has "
                              f"no natural frequency f_n; give the drive's frequency instead")
-        mass = next(b.mass for b in self.bodies if b.name == act.moving)
-        return np.sqrt(sum(k) / np.asarray(mass, dtype=float)) / (2 * np.pi)
+        return np.sqrt(sum(k) / self.effective_mass(act.moving)) / (2 * np.pi)
+
+    def effective_mass(self, place: str):
+        """The mass a force along the axis meets at a place: a body's mass, or for a
+        rigid body's point at lever arm d, :math:`1/(1/m + d^2/I)`. [kg]"""
+        body = self._body(self.body_of(place))
+        mass = np.asarray(body.mass, dtype=float)
+        point = str(place).partition(".")[2]
+        if not point:
+            return mass
+        return 1.0 / (1.0 / mass + body.arm(point) ** 2 / np.asarray(body.inertia, dtype=float))
+
+    def _body(self, name):
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise ValueError(f"network {self.name!r} has no body {name!r}")
 
     # ----------------------------------------------------------------- names
     @property
@@ -492,7 +632,8 @@ class Network:
     def flow_names(self) -> tuple:
         """Every flow this network's system has, in order."""
         act = self.actuator
-        names = ["source", f"source_to_{act.moving}", f"source_to_{act.housing}"]
+        names = ["source", f"source_to_{self.body_of(act.moving)}",
+                 f"source_to_{self.body_of(act.housing)}"]
         names += [d.name for d in self.dampers] + [c.name for c in self.connections]
         if self.drive != "force":
             names += ["supply", "copper_loss"]
@@ -503,6 +644,10 @@ class Network:
         """Every signal this network's system has: a connection's force must not be
         named as a body's displacement (``Connection("x")`` on a body ``force``)."""
         names = [f"{p}_{b.name}" for b in self.bodies for p in ("x", "v", "a")]
+        for b in self.bodies:
+            if isinstance(b, RigidBody):
+                names += [f"{p}_{b.name}" for p in ("theta", "omega", "alpha")]
+                names += [f"{p}_{b.name}_{q}" for q, _ in b.points for p in ("x", "v", "a")]
         names += ["stroke", "force"] + [f"{c.name}_force" for c in self.connections]
         if self.drive != "force":
             names += ["current", "voltage", "back_emf"]
@@ -511,6 +656,8 @@ class Network:
     # ------------------------------------------------------ second-order form
     def _batch(self):
         values = [b.mass for b in self.bodies] + [s.stiffness for s in self.springs]
+        values += [b.inertia for b in self.bodies if isinstance(b, RigidBody)]
+        values += [a for b in self.bodies for _, a in getattr(b, "points", ())]
         values += [d.damping for d in self.dampers]
         if self.coil is not None:
             values += [self.coil.resistance, self.coil.inductance, self.coil.force_constant]
@@ -521,27 +668,28 @@ class Network:
         return _Stamps(self)
 
     def _matrix(self, entries) -> np.ndarray:
-        nb, batch = len(self.bodies), self._batch()
+        nb, batch = len(self.coordinates), self._batch()
         out = np.zeros(batch + (nb, nb))
         for i, j, value in entries:
             out[..., i, j] += value
         return out
 
     def mass_matrix(self) -> np.ndarray:
-        """M, shape ``batch + (n_bodies, n_bodies)``. [kg]"""
+        """M, shape ``batch + (n, n)`` on the :attr:`coordinates`. [kg, kg m^2]"""
         return self._matrix(self._stamped.mass)
 
     def stiffness_matrix(self) -> np.ndarray:
-        """K, shape ``batch + (n_bodies, n_bodies)``. [N/m]"""
+        """K, shape ``batch + (n, n)`` on the :attr:`coordinates`. [N/m, N/rad, N m/rad]"""
         return self._matrix(self._stamped.stiffness)
 
     def damping_matrix(self) -> np.ndarray:
-        """C, shape ``batch + (n_bodies, n_bodies)``. [N s/m]"""
+        """C, shape ``batch + (n, n)`` on the :attr:`coordinates`. [N s/m, ...]"""
         return self._matrix(self._stamped.damping)
 
     def actuator_vector(self) -> np.ndarray:
-        """g: where the actuator's force acts, -1 on the moving mass, +1 on the housing."""
-        g = np.zeros(len(self.bodies))
+        """g: where the actuator's force acts, -1 on the moving mass, +1 on the housing
+        (times the lever arm on a rigid body's rotation)."""
+        g = np.zeros(len(self.coordinates))
         for i, c in self._stamped.actuator:
             g[i] += c
         return g
@@ -553,11 +701,12 @@ class Network:
         Each element has stamped its entries once (:class:`_Stamps`): its
         rows of M, C and K, its flow or store, its force. The state matrix is
         the first-order form of those, :math:`\\dot v = M^{-1}(-Kx - Cv + g f)`
-        (M diagonal: one mass per coordinate), and a body's acceleration
-        signal is its row of it.
+        (M diagonal: one mass or moment of inertia per coordinate), and a
+        body's acceleration signal is its row of it.
         """
         st = self._stamped
-        nb = len(self.bodies)
+        coords = self.coordinates
+        nb = len(coords)
         electrical_state = self.drive == "voltage"
         n = 2 * nb + (1 if electrical_state else 0)
         X = {k: 2 * k for k in range(nb)}
@@ -594,21 +743,27 @@ class Network:
 
         relative = on(V, [(i, g) for i, g in reversed(st.actuator)])
         mv, hs = self.actuator.moving, self.actuator.housing
-        idx = st.index
+        at = st.place
         flows = {"source": product(force, relative),
-                 f"source_to_{mv}": product(force, [(V[idx[mv]], -1.0)]),
-                 f"source_to_{hs}": product(force, [(V[idx[hs]], 1.0)])}
+                 f"source_to_{self.body_of(mv)}": product(force, on(V, [(i, -c)
+                                                                    for i, c in at(mv)])),
+                 f"source_to_{self.body_of(hs)}": product(force, on(V, at(hs)))}
         for name, rel, b in st.dampers:
             flows[name] = product(on(V, rel), on(V, rel), b)
         for name, parts in st.connections:
             entries = []
-            for rel, coord_is_x, value, at, sign in parts:
-                entries += product(on(X if coord_is_x else V, rel), [(V[at], sign)],
-                                   value).entries
+            for rel, coord_is_x, value, where, sign in parts:
+                entries += product(on(X if coord_is_x else V, rel),
+                                   [(V[i], sign * c) for i, c in where], value).entries
             flows[name] = Terms((nw, nw), tuple(entries))
 
-        stores = {f"kinetic_{b.name}": product([(V[k], 1.0)], [(V[k], 1.0)], 0.5 * b.mass)
-                  for k, b in enumerate(self.bodies)}
+        stores = {}
+        for k, (body, kind) in enumerate(coords):
+            if kind == "x":
+                stores[f"kinetic_{body}"] = product([(V[k], 1.0)], [(V[k], 1.0)], 0.5 * mass[k])
+            else:
+                stores[f"rotational_{body}"] = product([(V[k], 1.0)], [(V[k], 1.0)],
+                                                       0.5 * mass[k])
         for name, rel, k in st.springs:
             stores[f"potential_{name}"] = product(on(X, rel), on(X, rel), 0.5 * k)
 
@@ -617,26 +772,52 @@ class Network:
         for i, j, v in a_entries:
             a_rows.setdefault(i, []).append((j, v))
         b_rows = {i: v for i, _, v in b_entries}
-        for k, b in enumerate(self.bodies):
-            signals[f"x_{b.name}"] = [(X[k], 1.0)]
-            signals[f"v_{b.name}"] = [(V[k], 1.0)]
-            signals[f"a_{b.name}"] = a_rows.get(V[k], []) + (
-                [(U, b_rows[V[k]])] if V[k] in b_rows else [])
-            units.update({f"x_{b.name}": "m", f"v_{b.name}": "m/s", f"a_{b.name}": "m/s^2"})
-        signals["stroke"] = [(X[idx[mv]], 1.0), (X[idx[hs]], -1.0)]
+
+        def kinematic(prefix, rel):
+            """The x, v and a signals of a combination of coordinates."""
+            acc = []
+            for i, c in rel:
+                acc += [(j, c * v) for j, v in a_rows.get(V[i], [])]
+                if V[i] in b_rows:
+                    acc.append((U, c * b_rows[V[i]]))
+            return {f"x_{prefix}": on(X, rel), f"v_{prefix}": on(V, rel), f"a_{prefix}": acc}
+
+        for k, (body, kind) in enumerate(coords):
+            rows = kinematic(body, [(k, 1.0)])
+            if kind == "x":
+                signals.update(rows)
+                units.update({f"x_{body}": "m", f"v_{body}": "m/s", f"a_{body}": "m/s^2"})
+            else:
+                for old, new, unit in (("x", "theta", "rad"), ("v", "omega", "rad/s"),
+                                       ("a", "alpha", "rad/s^2")):
+                    signals[f"{new}_{body}"] = rows[f"{old}_{body}"]
+                    units[f"{new}_{body}"] = unit
+        for b in self.bodies:
+            for point, _ in getattr(b, "points", ()):
+                place = f"{b.name}.{point}"
+                signals.update(kinematic(f"{b.name}_{point}", at(place)))
+                units.update({f"{p}_{b.name}_{point}": u
+                              for p, u in (("x", "m"), ("v", "m/s"), ("a", "m/s^2"))})
+        signals["stroke"] = on(X, at(mv)) + on(X, [(i, -c) for i, c in at(hs)])
         signals["force"] = force
         units.update(stroke="m", force="N")
         for name, parts in st.connections:
             # the force the body applies to the connection's elements
             entries = []
-            for rel, coord_is_x, value, at, sign in parts:
+            for rel, coord_is_x, value, _, sign in parts:
                 entries += [(i, sign * value * c) for i, c in on(X if coord_is_x else V, rel)]
             signals[f"{name}_force"] = entries
             units[f"{name}_force"] = "N"
 
         sources, losses = ("source",), tuple(d.name for d in self.dampers)
-        states = [f"{p}_{b.name}" for b in self.bodies for p in ("x", "v")]
-        state_units = ["m", "m/s"] * nb
+        states, state_units = [], []
+        for body, kind in coords:
+            if kind == "x":
+                states += [f"x_{body}", f"v_{body}"]
+                state_units += ["m", "m/s"]
+            else:
+                states += [f"theta_{body}", f"omega_{body}"]
+                state_units += ["rad", "rad/s"]
         if self.drive != "force":
             bl, r, ind = coil.force_constant, coil.resistance, coil.inductance
             current = [(I_STATE, 1.0)] if electrical_state else [(U, 1.0)]
@@ -655,7 +836,7 @@ class Network:
             states.append("i")
             state_units.append("A")
 
-        resonator = [f"kinetic_{mv}"] + [
+        resonator = [f"kinetic_{self.body_of(mv)}"] + [
             f"potential_{s.name}" for s in self.springs if {s.a, s.b} == {mv, hs}]
         limit = self.actuator.stroke_limit
         transducer = None
@@ -679,24 +860,38 @@ class Network:
 
 
 class _Stamps:
-    """Every element's entries, stamped once, on the bodies' coordinates.
+    """Every element's entries, stamped once, on the network's coordinates.
 
-    A spring or damper between coordinates contributes ``value * r r^T`` to K
-    or C, where ``r`` (``rel``) is its relative displacement on the
-    coordinates (+1 at ``a``, -1 at ``b``); its store or flow is the same
-    form on ``x`` or ``v``. The actuator's force acts along ``g`` (-1 on the
-    moving mass, +1 on the housing). The mass matrix is diagonal.
+    A place (a body, or a rigid body's point at lever arm d) is a combination
+    of coordinates: ``[(x, 1)]``, or ``[(x, 1), (theta, d)]``. A spring or
+    damper contributes ``value * r r^T`` to K or C, where ``r`` (``rel``) is
+    its relative displacement on the coordinates (its end ``a`` minus its end
+    ``b``); its store or flow is the same form on ``x`` or ``v``. The
+    actuator's force acts along ``g`` (minus the moving mass's place, plus
+    the housing's). The mass matrix is diagonal: a mass on each translation,
+    a moment of inertia on each rotation.
     """
 
     def __init__(self, net: "Network"):
-        self.index = {b.name: k for k, b in enumerate(net.bodies)}
-        idx = self.index
-        self.mass = [(k, k, b.mass) for k, b in enumerate(net.bodies)]
+        coords = net.coordinates
+        self.index = {c: k for k, c in enumerate(coords)}
+        bodies = {b.name: b for b in net.bodies}
+        self.mass = [(k, k, bodies[body].mass if kind == "x" else bodies[body].inertia)
+                     for k, (body, kind) in enumerate(coords)]
+
+        def place(ref):
+            body, _, point = str(ref).partition(".")
+            out = [(self.index[body, "x"], 1.0)]
+            if point:
+                out.append((self.index[body, "theta"], bodies[body].arm(point)))
+            return out
+
+        self.place = place
 
         def rel(e):
-            out = [(idx[e.a], 1.0)]
+            out = place(e.a)
             if e.b is not None:
-                out.append((idx[e.b], -1.0))
+                out = out + [(i, -c) for i, c in place(e.b)]
             return out
 
         def stamp(rel_, value):
@@ -707,7 +902,7 @@ class _Stamps:
         self.stiffness = [e for _, r, k in self.springs for e in stamp(r, k)]
         self.damping = [e for _, r, b in self.dampers for e in stamp(r, b)]
         act = net.actuator
-        self.actuator = [(idx[act.moving], -1.0), (idx[act.housing], 1.0)]
+        self.actuator = [(i, -c) for i, c in place(act.moving)] + place(act.housing)
         elements = {e.name: e for e in net.springs + net.dampers}
         self.connections = []
         for c in net.connections:
@@ -717,7 +912,7 @@ class _Stamps:
                 is_spring = isinstance(e, Spring)
                 value = e.stiffness if is_spring else e.damping
                 sign = 1.0 if e.a == c.body else -1.0
-                parts.append((rel(e), is_spring, value, idx[c.body], sign))
+                parts.append((rel(e), is_spring, value, place(c.body), sign))
             self.connections.append((c.name, parts))
 
 

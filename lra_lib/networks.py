@@ -29,10 +29,12 @@ housing, and the coil (R_e, L_e, Bl) between them.
     the Kelvin-Voigt one (Lindsay's mechanical amplifier, modelled as one
     resonant stage).
 ``jig``
-    The industry's test of an LRA: its housing fixed to a block ``block``
-    (m_jig, 100 g) resting on soft foam (``foam_spring``, ``foam_damper`` to
-    the ground), no skin. A datasheet's "acceleration on a 100 g jig" is the
-    block's acceleration, signal ``a_block``.
+    The industry's test of an LRA as the datasheet draws it: its housing
+    fixed near one end of a block ``block`` (m_jig, 100 g; a rigid body that
+    turns as well as translates) resting on soft foam (two supports, each a
+    spring and a damper to the ground), no skin. A datasheet's "acceleration
+    on a 100 g jig" is the accelerometer's, beside the LRA: signal
+    ``a_block_sensor``.
 
 In every network with skin the flow ``skin_input`` is the power the case
 delivers into the skin, and ``ee`` counts ``skin_damper``: the skin's
@@ -47,7 +49,7 @@ from typing import Callable
 
 import numpy as np
 
-from .network import Actuator, Body, Coil, Connection, Damper, Network, Spring
+from .network import Actuator, Body, Coil, Connection, Damper, Network, RigidBody, Spring
 from .parameters import LRAParameters, parse_number
 
 __all__ = ["NETWORKS", "Builder", "build", "resolve", "with_actuator", "split_settings", "draft",
@@ -295,7 +297,29 @@ def hand(params=None, drive: str = "force") -> Network:
 
 
 def jig(params=None, drive: str = "voltage") -> Network:
-    """The datasheet's test: the LRA's housing on a 100 g block on foam, no skin.
+    r"""The datasheet's test as its Figure 1 draws it: the LRA near one end of a 100 g
+    block on foam, no skin.
+
+    The block (``block``, a :class:`~lra_lib.network.RigidBody`: m_jig and
+    its moment of inertia about the vertical, i_jig) is shaken along its
+    thickness by the LRA fixed at lever arm ``jig_arm`` from its centre
+    (point ``block.lra``), so it turns as well as translates; the
+    accelerometer sits beside the LRA (point ``block.sensor``, signal
+    ``a_block_sensor``: the datasheet's acceleration). The foam is two
+    supports at :attr:`~lra_lib.parameters.LRAParameters.foam_arm` either
+    side of the centre (``block.foam_near``, on the LRA's side, and
+    ``block.foam_far``), each half of ``k_foam`` and ``b_foam``: a uniform
+    footprint's stiffness in translation and in yaw. The rocking about the
+    long axis, which the foam resists in compression, is left out.
+
+    ::
+
+           x_lra ->        block (top view), turning by theta_block
+        +-------+   K1    +---------------------------------+
+        |  M1   |-/\/\/\-| lra, sensor    centre      foam |
+        +-------+   B1    +---------------------------------+
+                            <- jig_arm ->
+                          foam_near and foam_far to the ground
 
     Parameters
     ----------
@@ -304,14 +328,27 @@ def jig(params=None, drive: str = "voltage") -> Network:
         ``"voltage"`` by default, as a datasheet rates an LRA.
     """
     p = LRAParameters() if params is None else params
-    lra, k1, b1, act, coil = _lra(p, "block")
+    lra, k1, b1, act, coil = _lra(p, "block.lra")
+    arm, foam = p.jig_arm, p.foam_arm
+    block = RigidBody("block", p.m_jig, p.i_jig,
+                      {"lra": arm, "sensor": arm, "foam_near": foam, "foam_far": -foam},
+                      "jig block with the LRA's housing")
+    half = lambda v: 0.5 * np.asarray(v, dtype=float)[()]  # noqa: E731
     return Network(
-        name="jig", drive=drive, coil=coil, actuator=act,
-        bodies=(lra, Body("block", p.m_jig, "jig block with the LRA's housing")),
-        springs=(k1, Spring("foam_spring", "block", None, p.k_foam, "foam, as a spring")),
-        dampers=(b1, Damper("foam_damper", "block", None, p.b_foam, "foam, as a damper")),
+        name="jig", drive=drive, coil=coil, actuator=act, bodies=(lra, block),
+        springs=(k1, Spring("foam_near_spring", "block.foam_near", None, half(p.k_foam),
+                            "foam on the LRA's side, as a spring"),
+                 Spring("foam_far_spring", "block.foam_far", None, half(p.k_foam),
+                        "foam on the far side, as a spring")),
+        dampers=(b1, Damper("foam_near_damper", "block.foam_near", None, half(p.b_foam),
+                            "foam on the LRA's side, as a damper"),
+                 Damper("foam_far_damper", "block.foam_far", None, half(p.b_foam),
+                        "foam on the far side, as a damper")),
         skin=(), skin_motion=None,
-        description="an LRA on a 100 g test jig resting on foam")
+        description="an LRA near one end of a 100 g test block on foam, which turns as "
+                    "well as translates (the datasheet's Figure 1)",
+        aliases=(("foam_spring.k", (("foam_near_spring.k", 0.5), ("foam_far_spring.k", 0.5))),
+                 ("foam_damper.b", (("foam_near_damper.b", 0.5), ("foam_far_damper.b", 0.5)))))
 
 
 def _with_adapter(base, p, name, description):

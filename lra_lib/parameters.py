@@ -74,6 +74,19 @@ class _Derived:
         return np.float64(2 * np.pi) * self.f_n
 
     @property
+    def i_jig(self):
+        """The jig block's moment of inertia about its vertical axis,
+        m_jig (L^2 + t^2) / 12. [kg m^2]"""
+        return self.m_jig * (self.jig_length**2 + self.jig_thickness**2) / 12
+
+    @property
+    def foam_arm(self):
+        """Lever arm of each of the two foam supports, sqrt((L^2 + t^2) / 12): two
+        halves of the foam there give a uniform footprint's translational and
+        yaw stiffness. [m]"""
+        return np.sqrt((self.jig_length**2 + self.jig_thickness**2) / 12)
+
+    @property
     def k1(self):
         """LRA spring constant K1 = omega_n^2 M1. [N/m]"""
         return self.omega_n**2 * self.m1
@@ -167,7 +180,13 @@ class LRAParameters(_Derived):
         its spring [N/m] and damper [N s/m] to the arm (ground).
     m_jig, k_foam, b_foam : float
         The test jig (network ``jig``): the block with the actuator's housing
-        [kg], and the foam under it as a spring [N/m] and damper [N s/m].
+        [kg], and the foam under it as a spring [N/m] and damper [N s/m] (the
+        whole footprint's, along the shaking).
+    jig_length, jig_thickness, jig_arm : float
+        The block's length and thickness [m] (its moment of inertia about
+        the vertical, :attr:`i_jig`), and the lever arm of the LRA and the
+        accelerometer from its centre [m]: the block turns as well as
+        translates.
     m_adapter, k_adapter, b_adapter : float
         An impedance adapter between the case and the skin (networks
         ``adapter`` and ``kelvin_voigt_adapter``): its mass [kg], and its
@@ -233,6 +252,15 @@ class LRAParameters(_Derived):
                            "an assumption: an 8 Hz suspension, far below the LRA's band")
     b_foam: float = _field(1.0, "N s/m", "jig", "foam under the jig, as a damper",
                            "an assumption: a damping ratio of 0.1", "non-negative")
+    jig_length: float = _field(0.105, "m", "jig", "the jig block's length (its lever)",
+                               "the datasheet's 15 x 45 x 105 mm block")
+    jig_thickness: float = _field(0.015, "m", "jig",
+                                  "the jig block's thickness, along the shaking",
+                                  "the datasheet's 15 x 45 x 105 mm block")
+    jig_arm: float = _field(0.0395, "m", "jig",
+                            "lever arm of the LRA and the accelerometer from the block's centre",
+                            "the datasheet's Figure 1: centres about 13 mm from the end",
+                            "non-negative")
     m_adapter: float = _field(0.005, "kg", "adapter", "mass of an impedance adapter",
                               "an assumption, to be chosen (Lindsay 2013's mechanical amplifier)")
     k_adapter: float = _field(4441.0, "N/m", "adapter", "the adapter's spring to the case",

@@ -390,17 +390,28 @@ def draw_network(network, ax=None):
         ax.text(x + width / 2, 0.0, b.name, ha="center", va="center", fontsize=SKETCH_FONT)
         ax.add_patch(FancyArrowPatch((x + 0.1, 0.72), (x + 0.6, 0.72), arrowstyle="-|>",
                                      mutation_scale=10, lw=1.0))
-        ax.text(x + 0.65, 0.72, f"x_{b.name}", ha="left", va="center",
+        turns = f", θ_{b.name}" if (b.name, "theta") in network.coordinates else ""
+        ax.text(x + 0.65, 0.72, f"x_{b.name}{turns}", ha="left", va="center",
                 fontsize=SKETCH_FONT - 1)
     pairs = {}
+    of = network.body_of        # a rigid body's point is drawn on its body
     for e in network.springs + network.dampers:
-        pairs.setdefault((e.a, e.b), []).append(e)
+        pairs.setdefault((of(e.a), None if e.b is None else of(e.b)), []).append(e)
     ground_right = False
+    beyond = 0.0                    # labels written right of the wall
     for (a, b), elements in pairs.items():
-        levels = np.linspace(0.25, -0.25, len(elements)) if len(elements) > 1 else [0.0]
+        spread = 0.25 if len(elements) < 3 else 0.4
+        levels = np.linspace(spread, -spread, len(elements)) if len(elements) > 1 else [0.0]
         for e, y in zip(elements, levels):
             draw = _spring if hasattr(e, "stiffness") else _damper
-            if b is None and a == last:
+            if b is None and a == last and len(elements) > 2:
+                # too many to label in the gap: each is named beyond the wall
+                draw(ax, place[a] + width, wall, y, "", small=True)
+                ax.text(wall + 0.3, y, e.name, ha="left", va="center",
+                        fontsize=SKETCH_FONT - 2)
+                beyond = max(beyond, 0.3 + 0.85 * char * len(e.name))
+                ground_right = True
+            elif b is None and a == last:
                 draw(ax, place[a] + width, wall, y, fit(e.name, gap), small=True)
                 ground_right = True
             elif b is None:
@@ -422,14 +433,14 @@ def draw_network(network, ax=None):
         ax.add_patch(Rectangle((wall, -0.6), 0.15, 1.2, fc="none", ec="k", hatch="///", lw=0))
         ax.plot([wall, wall], [-0.6, 0.6], "k", lw=1.5)
     act = network.actuator
-    for name, sign in ((act.moving, -1), (act.housing, 1)):
+    for name, sign in ((of(act.moving), -1), (of(act.housing), 1)):
         x = place[name] + width / 2
         start, end = (x + 0.3, x - 0.3) if sign < 0 else (x - 0.3, x + 0.3)
         ax.add_patch(FancyArrowPatch((start, -0.7), (end, -0.7), arrowstyle="-|>",
                                      mutation_scale=11, lw=1.4, color="C3"))
         ax.text(x, -0.85, "-f" if sign < 0 else "+f", ha="center", va="top", color="C3",
                 fontsize=SKETCH_FONT)
-    ax.set_xlim(-0.3, wall + 0.6)
+    ax.set_xlim(-0.3, wall + 0.6 + beyond)
     ax.set_ylim(-1.6, 1.5)
     ax.set_aspect("equal")
     ax.axis("off")

@@ -85,18 +85,19 @@ class Roles:
 
     @staticmethod
     def displacement(body: str) -> str:
-        """The signal of a body's displacement, ``x_<body>``. [m]"""
-        return f"x_{body}"
+        """The signal of a body's displacement, ``x_<body>`` (a rigid body's point
+        ``"<body>.<point>"``: ``x_<body>_<point>``). [m]"""
+        return f"x_{body.replace('.', '_')}"
 
     @staticmethod
     def velocity(body: str) -> str:
-        """The signal of a body's velocity, ``v_<body>``. [m/s]"""
-        return f"v_{body}"
+        """The signal of a body's (or a point's) velocity, ``v_<body>``. [m/s]"""
+        return f"v_{body.replace('.', '_')}"
 
     @staticmethod
     def acceleration(body: str) -> str:
-        """The signal of a body's acceleration, ``a_<body>``. [m/s^2]"""
-        return f"a_{body}"
+        """The signal of a body's (or a point's) acceleration, ``a_<body>``. [m/s^2]"""
+        return f"a_{body.replace('.', '_')}"
 
     @property
     def has_skin(self) -> bool:

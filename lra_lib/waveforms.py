@@ -313,9 +313,14 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
     time between crossings is the loop's half-period. The first half-period
     is open loop at ``frequency`` (the part's nominal by default). After
     ``duration`` the drive's sign is reversed (active braking) until the
-    back-EMF read in a window is below :data:`BRAKE_THRESHOLD` of its
-    largest, or stops falling from one window to the next (the reversed
-    drive would then sustain a motion of its own); then the coil stays open. Each segment is one exact simulation
+    back-EMF's amplitude read in a window (the sinusoid at the loop's
+    frequency that fits the window best, whatever its phase there) is below
+    :data:`BRAKE_THRESHOLD` of its largest, or stops falling from one window
+    to the next (the reversed drive would then sustain a motion of its own).
+    Each brake half-period opposes the back-EMF read at the end of its
+    window, and one that would take off more than is left (judged by the
+    last one) is cut short in proportion;
+    then the coil stays open. Each segment is one exact simulation
     (driven: the voltage-driven network; open: the network with no force),
     and its energies the exact ledger's; opening the coil gives up its
     magnetic energy ½ L i², counted as ``switch_loss``, so that the balance
@@ -329,9 +334,10 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
     i_state = driven.states.index("i")
     bl = network.coil.force_constant
     inductance = network.coil.inductance
-    v_rel = free.signal_vectors(["stroke"])[0, :free.n_states]       # d/dt of the stroke
-    v_rel = np.array([v_rel[free.states.index(s.replace("v_", "x_"))] if s.startswith("v_")
-                      else 0.0 for s in free.states])
+    stroke = free.signal_vectors(["stroke"])[0, :free.n_states]
+    v_rel = np.zeros(free.n_states)                  # d/dt of the stroke, on the velocities
+    for position, velocity in free.kinematics:
+        v_rel[velocity] = stroke[position]
     touched = free.signal_vectors([free.roles.perceived_displacement])[0, :free.n_states]
     ring = float(ring_down_time(free)) if ring_time is None else float(ring_time)
     _record(free, duration, dt, ring)         # refuses a record too long to hold, up front
@@ -372,7 +378,7 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
             traj = run(free, window * half, 0.0, state)
             keep(traj, free, now)
             emf = bl * (traj.x @ v_rel)
-            level = max(level, float(np.abs(emf).max()))
+            level = max(level, _amplitude(traj.t, emf, np.pi / half))
             peak_emf = max(peak_emf, level)
             cross = np.nonzero(np.signbit(emf[1:]) != np.signbit(emf[:-1]))[0]
             if cross.size:
@@ -394,12 +400,20 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
         if braking and (level < BRAKE_THRESHOLD * peak_emf or level >= last_level):
             drive_end = now
             break
-        last_level = level if braking else np.inf
+        # a brake that would overshoot (the last half-period took off more than
+        # is left) is cut to the share of the next half-period that is left
+        share = 1.0
+        if braking and last_level - level > level:
+            share = level / (last_level - level)
         if not braking and now >= duration:
-            braking, sign = True, -sign
+            braking = True
+        if braking:
+            # the power into the motion is -i Bl d(stroke)/dt: brake against it
+            sign = 1.0 if emf[-1] >= 0 else -1.0
+        last_level = level if braking else np.inf
         # the next drive: to the window around the next expected crossing
         anchor = last_zc if last_zc is not None else now
-        drive_len = max(dt, anchor + half * (1 - window / 2) - now)
+        drive_len = max(dt, share * (anchor + half * (1 - window / 2) - now))
         if now > duration + 50 * half:           # braking that never converges
             drive_end = now
             break
@@ -413,6 +427,15 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
                          back_emf=parts[3], half_periods=np.array(half_periods), flows=flows,
                          switch_loss=switch, stored_change=stored, drive_end=drive_end,
                          losses=tuple(driven.losses))
+
+
+def _amplitude(t, signal, omega) -> float:
+    """The amplitude of the sinusoid at ``omega`` that fits a short record best
+    (least squares on its sine and cosine): what the back-EMF's level is in a
+    sensing window, whatever the motion's phase in it."""
+    basis = np.column_stack([np.sin(omega * t), np.cos(omega * t)])
+    coef = np.linalg.lstsq(basis, signal, rcond=None)[0]
+    return float(np.hypot(*coef))
 
 
 def closed_loop_click(network: Network, duration: float, target: float,

@@ -26,15 +26,18 @@ def report(real):
 
 def test_identified_point_holds_in_the_time_domain(real):
     # The identification fits the steady state; a simulation is another method.
-    # Driven at f0 with the rated voltage until steady, the block's rms
-    # acceleration over the last 20 periods is the target's (1.9 G) ...
+    # Driven at f0 with the rated voltage until steady, the accelerometer's rms
+    # acceleration and the coil's rms current over the last 20 periods are the
+    # targets (1.9 G, 145 mA) ...
     system = networks.jig(real, "voltage").system()
     f0, v = G1040003D.f0, G1040003D.voltage_rms
     t = time_grid(0.6, 1e-5)
     traj = simulate(system, t, v * np.sqrt(2) * np.sin(2 * np.pi * f0 * t))
     last = t > t[-1] - 20 / f0
-    a_rms = np.sqrt(np.mean(traj["a_block"][last] ** 2)) / STANDARD_GRAVITY
+    a_rms = np.sqrt(np.mean(traj["a_block_sensor"][last] ** 2)) / STANDARD_GRAVITY
     assert a_rms == pytest.approx(G1040003D_POINT["acceleration_grms"], rel=2e-3)
+    i_rms = np.sqrt(np.mean(traj["current"][last] ** 2))
+    assert i_rms == pytest.approx(G1040003D_POINT["current_arms"], rel=2e-3)
     # ... and left to ring, the stroke's envelope decays as a mode of quality
     # Q_total: its amplitude falls by exp(-pi n / Q) in n periods
     ring = simulate(system, t, np.where(t < 0.3, v * np.sqrt(2) * np.sin(2 * np.pi * f0 * t),
@@ -46,7 +49,7 @@ def test_identified_point_holds_in_the_time_domain(real):
         return x[sel].max()
     n = 5
     q = np.pi * n / np.log(peak_after(0.305) / peak_after(0.305 + n / f_mode))
-    assert q == pytest.approx(G1040003D_POINT["q_total"], rel=0.03)
+    assert q == pytest.approx(jig_report(real, v, f0).q_total, rel=0.03)
 
 
 def test_every_datasheet_line_is_met(real):
@@ -64,13 +67,57 @@ def test_rise_and_fall_follow_the_modes_time_constant(real, report):
     assert report.fall_time == pytest.approx(tau * np.log(10), rel=0.03)
 
 
-def test_momentum_ties_the_blocks_acceleration_to_the_stroke(real, report):
-    # The actuator's force is internal to the LRA and the block: m1 x1 + M x2 ~ 0
-    # away from the foam's mode, so m1 |x1 - x2| ~ (M + m1) |a| / omega^2.
+def _effective_mass(p):
+    """The block's mass at the LRA's point, from its dimensions: M / (1 + d^2 M / I)."""
+    inertia = p.m_jig * (p.jig_length**2 + p.jig_thickness**2) / 12
+    return p.m_jig / (1 + p.jig_arm**2 * p.m_jig / inertia)
+
+
+def test_momentum_ties_the_accelerometers_reading_to_the_stroke(real, report):
+    # The actuator's force is internal to the LRA and the block: away from the
+    # foam's modes, momentum m1 x1 + M x_c ~ 0 and angular momentum about the
+    # block's centre m1 d x1 + I theta ~ 0, so the LRA's point moves
+    # x_c + d theta = -m1 x1 / M_eff and m1 |stroke| ~ (M_eff + m1) |a| / omega^2.
     w = 2 * np.pi * report.frequency
     a_peak = report.acceleration_grms * STANDARD_GRAVITY * np.sqrt(2)
-    predicted = (real.m_jig + real.m1) * a_peak / w**2 / real.m1
+    predicted = (_effective_mass(real) + real.m1) * a_peak / w**2 / real.m1
     assert report.stroke_peak == pytest.approx(predicted, rel=0.01)
+
+
+def test_the_accelerometer_reads_the_turning_block(real):
+    # parameters.md: for d = 39.5 mm the effective mass is about 37.5 g, and the
+    # accelerometer reads about 2.7 times the block's translational acceleration
+    net = networks.jig(real, "voltage")
+    assert float(net.effective_mass("block.lra")) == pytest.approx(0.0375, rel=2e-3)
+    assert float(net.effective_mass("block.lra")) == pytest.approx(_effective_mass(real),
+                                                                   rel=1e-12)
+    s = steady_state(net.system(), G1040003D.f0)
+    ratio = float(s.amplitude("a_block_sensor") / s.amplitude("a_block"))
+    expected = 1 + real.jig_arm**2 * real.m_jig / real.i_jig
+    assert expected == pytest.approx(2.66, abs=0.01)
+    assert ratio == pytest.approx(expected, rel=2e-3)   # the foam's modes are 20x below
+
+
+def test_a_centred_lra_makes_the_block_only_translate(real):
+    # jig_arm = 0: the rotation is not driven, the accelerometer reads the centre,
+    # and the mode is the two-mass one on the whole 100 g
+    p = real.replace(jig_arm=0.0)
+    s = steady_state(networks.jig(p, "voltage").system(), G1040003D.f0)
+    np.testing.assert_allclose(s.amplitude("a_block_sensor"), s.amplitude("a_block"),
+                               rtol=1e-12)
+    assert float(s.amplitude("theta_block")) == 0.0
+    f = modes(networks.jig(p, "force").system()).lra_frequency_hz
+    assert f == pytest.approx(p.f_n * np.sqrt(1 + p.m1 / p.m_jig), rel=5e-3)
+
+
+def test_the_response_has_the_shape_of_an_lra_on_the_jig(real):
+    # one broad peak at the mode, falling away on both sides across 100-250 Hz
+    f = np.linspace(100.0, 250.0, 301)
+    a = steady_state(networks.jig(real, "voltage").system(), f,
+                     2.5 * np.sqrt(2)).amplitude("a_block_sensor")
+    peak = int(np.argmax(a))
+    assert abs(f[peak] - G1040003D.f0) <= 5.0
+    assert np.all(np.diff(a[:peak]) > 0) and np.all(np.diff(a[peak:]) < 0)
 
 
 def test_the_jig_ledger_closes_under_voltage_drive(real):
@@ -98,7 +145,11 @@ def test_envelope_of_a_known_burst():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(m1=0.0015, q_total=4.0, acceleration_grms=1.9), "raise m1 or Q"),
+    (dict(m1=0.0015, q_total=0.5, acceleration_grms=1.9), "raise m1 or Q"),
+    (dict(m1=0.0015, q_total=None, acceleration_grms=1.9, current_arms=0.19),
+     "no positive mechanical damping"),
+    (dict(m1=0.0015, q_total=None, acceleration_grms=1.9), "exactly one of"),
+    (dict(m1=0.0015, q_total=4.0, acceleration_grms=1.9, current_arms=0.145), "exactly one of"),
 ])
 def test_impossible_targets_are_refused(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -136,6 +187,7 @@ def test_cli_jig_meets_the_datasheet(capsys):
             "stroke_peak_m", "params"} <= set(out)
     assert out["datasheet_met"] is True
     assert out["acceleration_grms"] >= 1.8 and out["current_arms"] <= 0.170
+    assert out["current_arms"] == pytest.approx(0.145, rel=1e-3)      # the typical
     assert out["rise_time_s"] <= 0.010 and out["fall_time_s"] <= 0.050
     assert out["params"]["r_e"] == 13.8
     assert out["frequency_hz"] == pytest.approx(out["mode_hz"])
@@ -154,7 +206,7 @@ def test_cli_jig_frequency_and_ratio(capsys):
 def test_actuator_option_on_other_commands(capsys):
     assert main(["steady", "--actuator", "g1040003d", "--voltage", "2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["params"]["r_e"] == 13.8 and out["params"]["m1"] == 0.003
+    assert out["params"]["r_e"] == 13.8 and out["params"]["m1"] == 0.0015
 
 
 @pytest.mark.parametrize("args, fragment", [

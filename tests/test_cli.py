@@ -1,5 +1,6 @@
 """The `lra` command's contract: JSON keys, values, and one-line errors (in-process)."""
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -45,7 +46,7 @@ def test_modes(capsys):
 
 
 @pytest.mark.parametrize("network, n", [("draft", 6), ("kelvin_voigt", 4), ("hand", 8),
-                                        ("jig", 4), ("adapter", 8),
+                                        ("jig", 6), ("adapter", 8),
                                         ("kelvin_voigt_adapter", 6)])
 def test_modes_of_every_network(capsys, network, n):
     out = run_json(capsys, "modes", "--network", network)
@@ -334,7 +335,8 @@ def test_human_output_reads_at_a_glance(capsys):
     assert "input_energy" not in rows and "supply_energy" in rows   # the same energy once
     assert main(["jig"]) == 0
     out = capsys.readouterr()[0].replace("\u00a0", " ")
-    assert "  m1      5 g" in out and "  l_e     40 µH" in out and "0.0005" not in out
+    assert re.search(r"^  m1 +5 g$", out, re.M) and re.search(r"^  l_e +40 µH$", out, re.M)
+    assert "0.0005" not in out
 
 
 def test_a_voltage_sweep_carries_its_rms(capsys, tmp_path):

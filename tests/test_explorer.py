@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from lra_lib import LRAParameters, closed_forms
+from lra_lib.actuators import actuator
 from lra_lib.explorer import Explorer
 
 
@@ -105,7 +106,7 @@ def test_at_mode_and_actuator_menu(ex):
     assert ex.controls["ratio"].disabled and "the LRA's mode" in ex.summary.value
     ex.controls["actuator"].value = "G1040003D (a real coin LRA)"
     p = ex.parameters()
-    assert p.r_e == 13.8 and p.zeta == pytest.approx(0.05006, rel=1e-3)
+    assert p.r_e == 13.8 and p.zeta == actuator("g1040003d").zeta
     assert ex.controls["zeta"].value == pytest.approx(p.zeta)
 
 

@@ -41,14 +41,20 @@ def test_two_mass_closed_form_without_skin():
 
 
 def test_jig_mode_closed_form():
-    # On the jig the block is held by soft foam: the LRA's mode is close to
-    # the two-mass value f_n sqrt(1 + M1/M_jig), the foam's far below.
+    # On the jig the block is held by soft foam and turns as well as translates:
+    # the LRA's mode is close to the two-mass value f_n sqrt(1 + M1/M_eff) with
+    # the block's mass at the LRA's point, M_eff = M / (1 + d^2 M / I); the
+    # foam's two modes (translation and yaw, the same rate k/M = k r^2 / I for
+    # a uniform footprint) far below.
     p = LRAParameters()
     m = model.modes(networks.jig(p, "force").system())
-    assert m.lra_frequency_hz == pytest.approx(p.f_n * math.sqrt(1 + p.m1 / p.m_jig), rel=2e-3)
-    foam = math.sqrt(p.k_foam / (p.m_jig + p.m1)) / (2 * math.pi)
-    low = [f for f, k in zip(m.frequency_hz, m.kind) if k == "oscillatory" and f < 50]
-    assert low[0] == pytest.approx(foam, rel=0.05)
+    inertia = p.m_jig * (p.jig_length**2 + p.jig_thickness**2) / 12
+    m_eff = p.m_jig / (1 + p.jig_arm**2 * p.m_jig / inertia)
+    assert m.lra_frequency_hz == pytest.approx(p.f_n * math.sqrt(1 + p.m1 / m_eff), rel=2e-3)
+    foam = math.sqrt(p.k_foam / p.m_jig) / (2 * math.pi)
+    low = sorted({round(float(f), 9) for f, k in zip(m.frequency_hz, m.kind)
+                  if k == "oscillatory" and f < 50})          # each pair once
+    assert len(low) == 2 and low == pytest.approx([foam, foam], rel=0.1)
 
 
 def test_the_lra_mode_is_not_at_f_n():

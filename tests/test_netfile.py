@@ -247,3 +247,41 @@ def test_a_file_names_the_surface_the_finger_touches(tmp_path):
                                  '[skin]\nflow = "skin_damper"\nbody = "skin"\ntouched = "hand"'))
     with pytest.raises(ValueError, match="touched: 'hand' is not a body"):
         load_network(path)
+
+
+# ------------------------------------------------------------- a body that turns
+JIG_FILE = EXAMPLES / "jig.toml"
+
+
+def test_the_jig_file_is_the_shipped_jig(capsys):
+    mine = load_network(JIG_FILE).system()
+    shipped = networks.jig(LRAParameters()).system()
+    assert mine.states == shipped.states and set(mine.stores) == set(shipped.stores)
+    assert "rotational_block" in mine.stores
+    np.testing.assert_allclose(mine.a, shipped.a, rtol=1e-12)
+    s_mine, s_shipped = steady_state(mine, 160.0), steady_state(shipped, 160.0)
+    assert float(s_mine.amplitude("a_block_sensor")) == pytest.approx(
+        float(s_shipped.amplitude("a_block_sensor")), rel=1e-12)
+    out = run_json(capsys, "steady", "--network", str(JIG_FILE), "--voltage", "1")
+    assert out["params"]["block.i"] == pytest.approx(9.375e-5, rel=1e-12)
+    assert out["a_block_sensor_amplitude_m_s2"] > 2 * out["a_block_amplitude_m_s2"]
+    swept = run_json(capsys, "steady", "--network", str(JIG_FILE), "--voltage", "1",
+                     "--set", "block.i=1e-2")           # nearly no turning
+    assert swept["a_block_sensor_amplitude_m_s2"] < 1.1 * swept["a_block_amplitude_m_s2"]
+
+
+@pytest.mark.parametrize("change, fragment", [
+    (("i = 9.374999999999999e-05", "i = -1.0"), "bodies.block: inertia of body 'block' must be > 0"),
+    (("i = 9.374999999999999e-05", "# none"), "give its moment of inertia i"),
+    (('between = ["lra", "block.lra"]\nk', 'between = ["lra", "block.top"]\nk'),
+     "springs[1] 'lra_spring': between: 'block.top' is not a body or a point"),
+    (("points = { lra = 0.0395", "points = { lra = 'far'"), "lra must be a number [m]"),
+])
+def test_bad_rigid_bodies_in_a_file(tmp_path, change, fragment):
+    path = tmp_path / "mine.toml"
+    text = JIG_FILE.read_text()
+    assert change[0] in text
+    path.write_text(text.replace(*change, 1))
+    with pytest.raises(ValueError) as info:
+        load_network(path)
+    assert str(info.value).startswith(str(path)) and fragment in str(info.value), info.value

@@ -12,12 +12,14 @@ force. For the coil, the charge q_e is one more coordinate, with magnetic
 energy L_e q_e'^2 / 2, the coupling Bl q_e' (x_h - x_m) in L, the resistance's
 R_e q_e'^2 / 2 in D and the voltage as its generalised force.
 """
+import sys
+
 import numpy as np
 import pytest
 import sympy as sp
 
 from lra_lib import Body, Damper, LRAParameters, Spring, drives, energy_ledger, networks
-from lra_lib.network import Actuator, Coil, Connection, Network
+from lra_lib.network import Actuator, Coil, Connection, Network, RigidBody
 from lra_lib.simulate import simulate
 
 P = LRAParameters(zeta=0.07, m2=0.2, n_contact=3, k_skin=450.0, b_skin=1.2, m_skin=6e-5,
@@ -38,7 +40,7 @@ def _lagrangian_model(name):
         T = (m1 * d[0]**2 + p.m2 * d[1]**2 + p.m3 * d[2]**2) / 2
         V = (k1 * (q[0] - q[1])**2 + p.k2 * (q[1] - q[2])**2) / 2
         D = (b1 * (d[0] - d[1])**2 + p.b3 * d[2]**2) / 2
-        return t, q, T, V, D, 0, 1
+        return t, q, T, V, D, q[0], q[1]
     if name == "kelvin_voigt":
         t = sp.Symbol("t")
         q = [sp.Function(s)(t) for s in ("x_lra", "x_case")]
@@ -46,7 +48,7 @@ def _lagrangian_model(name):
         T = (m1 * d[0]**2 + (p.m2 + p.m3) * d[1]**2) / 2
         V = (k1 * (q[0] - q[1])**2 + p.k2 * q[1]**2) / 2
         D = (b1 * (d[0] - d[1])**2 + p.b3 * d[1]**2) / 2
-        return t, q, T, V, D, 0, 1
+        return t, q, T, V, D, q[0], q[1]
     if name == "hand":
         t = sp.Symbol("t")
         q = [sp.Function(s)(t) for s in ("x_lra", "x_case", "x_skin", "x_hand")]
@@ -54,7 +56,7 @@ def _lagrangian_model(name):
         T = (m1 * d[0]**2 + p.m2 * d[1]**2 + p.m3 * d[2]**2 + p.m_hand * d[3]**2) / 2
         V = (k1 * (q[0] - q[1])**2 + p.k2 * (q[1] - q[2])**2 + p.k_hand * q[3]**2) / 2
         D = (b1 * (d[0] - d[1])**2 + p.b3 * (d[2] - d[3])**2 + p.b_hand * d[3]**2) / 2
-        return t, q, T, V, D, 0, 1
+        return t, q, T, V, D, q[0], q[1]
     if name == "adapter":
         t = sp.Symbol("t")
         q = [sp.Function(s)(t) for s in ("x_lra", "x_case", "x_adapter", "x_skin")]
@@ -63,7 +65,7 @@ def _lagrangian_model(name):
         V = (k1 * (q[0] - q[1])**2 + p.k_adapter * (q[1] - q[2])**2
              + p.k2 * (q[2] - q[3])**2) / 2
         D = (b1 * (d[0] - d[1])**2 + p.b_adapter * (d[1] - d[2])**2 + p.b3 * d[3]**2) / 2
-        return t, q, T, V, D, 0, 1
+        return t, q, T, V, D, q[0], q[1]
     if name == "kelvin_voigt_adapter":
         t = sp.Symbol("t")
         q = [sp.Function(s)(t) for s in ("x_lra", "x_case", "x_adapter")]
@@ -71,15 +73,22 @@ def _lagrangian_model(name):
         T = (m1 * d[0]**2 + p.m2 * d[1]**2 + (p.m_adapter + p.m3) * d[2]**2) / 2
         V = (k1 * (q[0] - q[1])**2 + p.k_adapter * (q[1] - q[2])**2 + p.k2 * q[2]**2) / 2
         D = (b1 * (d[0] - d[1])**2 + p.b_adapter * (d[1] - d[2])**2 + p.b3 * d[2]**2) / 2
-        return t, q, T, V, D, 0, 1
+        return t, q, T, V, D, q[0], q[1]
     if name == "jig":
+        # the block translates (x_block) and turns (theta_block); the LRA's housing
+        # and the accelerometer are at lever arm d, the foam's two halves at +-r
         t = sp.Symbol("t")
-        q = [sp.Function(s)(t) for s in ("x_lra", "x_block")]
+        q = [sp.Function(s)(t) for s in ("x_lra", "x_block", "theta_block")]
         d = [qi.diff(t) for qi in q]
-        T = (m1 * d[0]**2 + p.m_jig * d[1]**2) / 2
-        V = (k1 * (q[0] - q[1])**2 + p.k_foam * q[1]**2) / 2
-        D = (b1 * (d[0] - d[1])**2 + p.b_foam * d[1]**2) / 2
-        return t, q, T, V, D, 0, 1
+        arm, r = p.jig_arm, p.foam_arm
+        inertia = p.m_jig * (p.jig_length**2 + p.jig_thickness**2) / 12
+        housing = q[1] + arm * q[2]
+        T = (m1 * d[0]**2 + p.m_jig * d[1]**2 + inertia * d[2]**2) / 2
+        V = (k1 * (q[0] - housing)**2 + p.k_foam / 2 * (q[1] + r * q[2])**2
+             + p.k_foam / 2 * (q[1] - r * q[2])**2) / 2
+        D = (b1 * (d[0] - housing.diff(t))**2 + p.b_foam / 2 * (d[1] + r * d[2])**2
+             + p.b_foam / 2 * (d[1] - r * d[2])**2) / 2
+        return t, q, T, V, D, q[0], housing
     raise KeyError(name)
 
 
@@ -93,12 +102,12 @@ def _first_order(name, drive):
     if drive == "voltage":
         qe = sp.Function("q_e")(t)
         coords.append(qe)
-        L = L + P.l_e * qe.diff(t)**2 / 2 + P.bl * qe.diff(t) * (q[hs] - q[mv])
+        L = L + P.l_e * qe.diff(t)**2 / 2 + P.bl * qe.diff(t) * (hs - mv)
         D = D + P.r_e * qe.diff(t)**2 / 2
         forces = [0] * len(q) + [u]
     else:
         gain = 1.0 if drive == "force" else P.bl
-        work = gain * u * (q[hs] - q[mv])
+        work = gain * u * (hs - mv)
         forces = [sp.diff(work, qi) for qi in q]
     eqs = [sp.diff(sp.diff(L, c.diff(t)), t) - sp.diff(L, c) + sp.diff(D, c.diff(t)) - f
            for c, f in zip(coords, forces)]
@@ -150,6 +159,23 @@ def test_second_order_matrices(name):
     np.testing.assert_array_equal(k, k.T)
 
 
+def _places(net, w):
+    """Displacement and velocity of every place of a network on a state vector:
+    a body's states in order (a rigid body's rotation after its translation), a
+    point of a rigid body at lever arm d moving x + d theta."""
+    x, v, k = {None: 0.0}, {None: 0.0}, 0
+    for b in net.bodies:
+        x[b.name], v[b.name] = w[k], w[k + 1]
+        k += 2
+        if isinstance(b, RigidBody):
+            x[b.name, "theta"], v[b.name, "theta"] = w[k], w[k + 1]
+            k += 2
+            for point, arm in b.points:
+                x[f"{b.name}.{point}"] = x[b.name] + arm * x[b.name, "theta"]
+                v[f"{b.name}.{point}"] = v[b.name] + arm * v[b.name, "theta"]
+    return x, v
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_every_flow_is_its_power(name):
     # Each named flow, evaluated on a random state, equals its power written
@@ -158,9 +184,7 @@ def test_every_flow_is_its_power(name):
     net = networks.build(name, P, "current")
     system = net.system()
     w = rng.standard_normal(system.n_states + 2)
-    x = {b.name: w[2 * k] for k, b in enumerate(net.bodies)}
-    v = {b.name: w[2 * k + 1] for k, b in enumerate(net.bodies)}
-    x[None], v[None] = 0.0, 0.0
+    x, v = _places(net, w)
     i, di = w[-2], w[-1]
     force = P.bl * i
     expected = {"source": force * (v["lra"] - v[net.actuator.housing]) * -1,
@@ -172,6 +196,8 @@ def test_every_flow_is_its_power(name):
         got = float(system.flows[name_].quadratic(w))
         assert got == pytest.approx(value, rel=1e-12), name_
     kinetic = sum(0.5 * b.mass * v[b.name] ** 2 for b in net.bodies)
+    kinetic += sum(0.5 * b.inertia * v[b.name, "theta"] ** 2
+                   for b in net.bodies if isinstance(b, RigidBody))
     potential = sum(0.5 * s.stiffness * (x[s.a] - x[s.b]) ** 2 for s in net.springs)
     stores = sum(float(t.quadratic(w)) for k, t in system.stores.items() if k != "magnetic")
     assert stores == pytest.approx(kinetic + potential, rel=1e-12)
@@ -252,3 +278,107 @@ def test_batched_network_equals_single_networks():
         np.testing.assert_allclose(batch.select(k).a, single.a, rtol=1e-15)
     with pytest.raises(ValueError, match="needs one system"):
         batch.to_control()
+
+
+# ------------------------------------------------------------ rigid bodies
+def _plate_network(drive="force"):
+    """A rigid plate (points a and b) between an LRA and a finger: the actuator and
+    the LRA's spring at point a, a spring from point b to the finger, a damper
+    from b to the ground, and a spring from the plate's centre to the ground."""
+    plate = RigidBody("plate", 0.08, 6e-5, {"a": 0.02, "b": -0.03})
+    return Network(
+        "plate", (Body("lra", 0.004), plate, Body("finger", 0.002)),
+        Actuator("lra", "plate.a", 5e-4),
+        springs=(Spring("k1", "lra", "plate.a", 3500.0), Spring("kf", "plate.b", "finger", 900.0),
+                 Spring("mount", "plate", None, 300.0)),
+        dampers=(Damper("b1", "lra", "plate.a", 0.08), Damper("bf", "finger", None, 2.0),
+                 Damper("bb", "plate.b", None, 0.4)),
+        coil=Coil(P.r_e, P.l_e, P.bl), drive=drive,
+        connections=(Connection("finger_input", "plate.b", ("kf",)),),
+        skin=("bf",), skin_motion="finger")
+
+
+def _plate_lagrangian():
+    """(t, q, T, V, D, x_moving, x_housing) of :func:`_plate_network`, by hand."""
+    t = sp.Symbol("t")
+    q = [sp.Function(s)(t) for s in ("x_lra", "x_plate", "theta_plate", "x_finger")]
+    d = [qi.diff(t) for qi in q]
+    xa, xb = q[1] + 0.02 * q[2], q[1] - 0.03 * q[2]
+    T = (0.004 * d[0]**2 + 0.08 * d[1]**2 + 6e-5 * d[2]**2 + 0.002 * d[3]**2) / 2
+    V = (3500.0 * (q[0] - xa)**2 + 900.0 * (xb - q[3])**2 + 300.0 * q[1]**2) / 2
+    D = (0.08 * (d[0] - xa.diff(t))**2 + 2.0 * d[3]**2 + 0.4 * xb.diff(t)**2) / 2
+    return t, q, T, V, D, q[0], xa
+
+
+@pytest.mark.parametrize("drive", ["force", "current", "voltage"])
+def test_a_rigid_body_network_equals_lagranges(drive, monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], "_lagrangian_model",
+                        lambda name: _plate_lagrangian())
+    a, b = _first_order("plate", drive)
+    system = _plate_network(drive).system()
+    assert system.states[:8] == ("x_lra", "v_lra", "x_plate", "v_plate", "theta_plate",
+                                 "omega_plate", "x_finger", "v_finger")
+    np.testing.assert_allclose(system.a, a, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(system.b, b, rtol=1e-12, atol=1e-12)
+
+
+def test_a_rigid_bodys_flows_stores_and_signals():
+    rng = np.random.default_rng(11)
+    net = _plate_network("current")
+    system = net.system()
+    w = rng.standard_normal(system.n_states + 2)
+    x, v = _places(net, w)
+    # its rotation stores 1/2 I omega^2, the power at a point is force x the point's velocity
+    assert float(system.stores["rotational_plate"].quadratic(w)) == pytest.approx(
+        0.5 * 6e-5 * v["plate", "theta"] ** 2, rel=1e-12)
+    assert float(system.flows["bb"].quadratic(w)) == pytest.approx(0.4 * v["plate.b"] ** 2,
+                                                                    rel=1e-12)
+    push = 900.0 * (x["plate.b"] - x["finger"])
+    assert float(system.flows["finger_input"].quadratic(w)) == pytest.approx(
+        push * v["plate.b"], rel=1e-12)
+    assert float(system.signals["finger_input_force"].linear(w)) == pytest.approx(push,
+                                                                               rel=1e-12)
+    force = P.bl * w[-2]
+    assert float(system.flows["source_to_plate"].quadratic(w)) == pytest.approx(
+        force * v["plate.a"], rel=1e-12)
+    assert float(system.signals["x_plate_b"].linear(w)) == pytest.approx(x["plate.b"],
+                                                                       rel=1e-12)
+    assert float(system.signals["stroke"].linear(w)) == pytest.approx(x["lra"] - x["plate.a"],
+                                                                    rel=1e-12)
+    # a point's acceleration is the centre's plus the arm times the angular one
+    acc = system.signals
+    np.testing.assert_allclose(
+        acc["a_plate_b"].linear(w),
+        acc["a_plate"].linear(w) - 0.03 * acc["alpha_plate"].linear(w), rtol=1e-12)
+    assert net.values()["plate.i"] == 6e-5
+    assert float(net.with_values({"plate.i": 1e-4}).values()["plate.i"]) == 1e-4
+    t = drives.time_grid(0.2, 2e-5)
+    led = energy_ledger(simulate(net.with_drive("voltage").system(), t, drives.sine(t, 170.0)))
+    assert led.relative_residual < 1e-10 and led["bb"] > 0
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(springs=(Spring("k", "plate.c", None, 1.0),)), "joins 'plate.c', which is not a body"),
+    (dict(springs=(Spring("k", "plate.a", "plate.b", 1.0),)), "must join a body to another"),
+    (dict(actuator=Actuator("plate.a", "plate.b")), "two bodies"),
+    (dict(actuator=Actuator("lra", "lra.a")), "not a body or a rigid body's point"),
+    (dict(touched="plate.z"), "touched 'plate.z' is not a body"),
+])
+def test_bad_rigid_networks(kwargs, match):
+    base = dict(name="t", bodies=(Body("lra", 1.0), RigidBody("plate", 1.0, 1e-3,
+                                                              {"a": 0.01, "b": -0.01})),
+                actuator=Actuator("lra", "plate.a"))
+    base.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        Network(**base)
+
+
+@pytest.mark.parametrize("element, match", [
+    (lambda: RigidBody("p", 1.0, 0.0, {"a": 0.1}), "inertia of body 'p' must be > 0"),
+    (lambda: RigidBody("p", 1.0, 1e-3, {"a b": 0.1}), "must be named by an identifier"),
+    (lambda: RigidBody("p", 1.0, 1e-3, {"a": np.inf}), "lever arm of point p.a must be finite"),
+    (lambda: RigidBody("p", 1.0, 1e-3, (("a", 0.1), ("a", 0.2))), "used twice"),
+])
+def test_bad_rigid_bodies(element, match):
+    with pytest.raises(ValueError, match=match):
+        element()

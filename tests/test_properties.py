@@ -1,7 +1,8 @@
 """Properties over random networks of 2-5 bodies (hypothesis).
 
 Every network has random masses, springs and dampers between random pairs of
-bodies or to the ground, and the actuator between two random bodies. The
+bodies (or rigid bodies' points) or to the ground, and the actuator between two
+random bodies; one network in two has a rigid body that turns. The
 properties are those a passive linear network must have, whatever its
 layout:
 
@@ -19,37 +20,55 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from lra_lib import drives, energy_ledger, steady_state
-from lra_lib.network import Actuator, Body, Coil, Damper, Network, Spring
+from lra_lib.network import Actuator, Body, Coil, Damper, Network, RigidBody, Spring
 from lra_lib.simulate import block_maps, discretize, propagate, simulate
 
 
 @st.composite
 def networks_(draw, grounded=False):
     """A random network; ``grounded``: every body reaches the ground through springs
-    with dampers beside them (so every mode decays and a periodic state exists)."""
+    with dampers beside them (so every mode decays and a periodic state exists).
+
+    One body in two networks is a rigid body that also turns, with one to three
+    points at random lever arms; the elements attach to bodies and points alike."""
     nb = draw(st.integers(2, 5))
     names = [f"b{k}" for k in range(nb)]
-    bodies = tuple(Body(n, draw(st.floats(1e-3, 0.5))) for n in names)
+    rigid = draw(st.booleans())
+    bodies = [Body(n, draw(st.floats(1e-3, 0.5))) for n in names]
+    places = list(names)
+    if rigid:
+        arms = {f"p{j}": draw(st.floats(-0.06, 0.06)) for j in range(draw(st.integers(1, 3)))}
+        mass = draw(st.floats(1e-3, 0.5))
+        inertia = mass * draw(st.floats(1e-4, 2e-3))       # a radius of gyration of 1-45 mm
+        bodies[0] = RigidBody(names[0], mass, inertia, arms)
+        places += [f"{names[0]}.{p}" for p in arms]
+    body = lambda place: place.partition(".")[0]  # noqa: E731
     springs, dampers = [], []
     if grounded:
         for k, n in enumerate(names):
             other = draw(st.sampled_from([None] + names[:k]))
             springs.append(Spring(f"tree{k}", n, other, draw(st.floats(50.0, 1e4))))
             dampers.append(Damper(f"tree_damper{k}", n, other, draw(st.floats(0.05, 5.0))))
+        if rigid:                               # its rotation held as well
+            end = f"{names[0]}.turn"
+            bodies[0] = RigidBody(names[0], bodies[0].mass, bodies[0].inertia,
+                                  {**dict(bodies[0].points), "turn": 0.03})
+            springs.append(Spring("turn", end, None, draw(st.floats(50.0, 1e4))))
+            dampers.append(Damper("turn_damper", end, None, draw(st.floats(0.05, 5.0))))
     for k in range(draw(st.integers(0 if grounded else 1, 4))):
-        a = draw(st.sampled_from(names))
-        b = draw(st.sampled_from([None] + [n for n in names if n != a]))
+        a = draw(st.sampled_from(places))
+        b = draw(st.sampled_from([None] + [n for n in places if body(n) != body(a)]))
         if draw(st.booleans()):
             springs.append(Spring(f"s{k}", a, b, draw(st.floats(0.0, 1e4))))
         else:
             dampers.append(Damper(f"d{k}", a, b, draw(st.floats(0.0, 5.0))))
-    moving = draw(st.sampled_from(names))
-    housing = draw(st.sampled_from([n for n in names if n != moving]))
+    moving = draw(st.sampled_from(places))
+    housing = draw(st.sampled_from([n for n in places if body(n) != body(moving)]))
     drive = draw(st.sampled_from(["force", "current", "voltage"]))
     coil = Coil(draw(st.floats(2.0, 30.0)), draw(st.floats(2e-5, 2e-3)),
                 draw(st.floats(0.3, 3.0)))
-    return Network("random", bodies, Actuator(moving, housing), tuple(springs), tuple(dampers),
-                   coil=coil, drive=drive)
+    return Network("random", tuple(bodies), Actuator(moving, housing), tuple(springs),
+                   tuple(dampers), coil=coil, drive=drive)
 
 
 SETTINGS = settings(max_examples=40, deadline=None,
@@ -90,7 +109,7 @@ def test_mass_and_stiffness_matrices(net):
     # K and C against another path: the Hessians of the system's stored
     # potential energy (1/2 x^T K x) and of its dampers' dissipation (v^T C v)
     system = net.system()
-    nb = len(net.bodies)
+    nb = len(net.coordinates)
     x, v = np.arange(0, 2 * nb, 2), np.arange(1, 2 * nb, 2)
     potential = sum(system.stores[f"potential_{s.name}"].symmetric()
                     for s in net.springs) if net.springs else np.zeros((2 * nb + 2,) * 2)

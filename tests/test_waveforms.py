@@ -90,26 +90,31 @@ def test_the_closed_loop_ledger_closes_across_every_switch(name):
     assert run.switch_loss > 0 and run.half_periods.size > 6
 
 
-@pytest.mark.parametrize("params", [LRAParameters(), actuator("g1040003d")],
-                         ids=["draft", "g1040003d"])
-def test_the_closed_loop_finds_the_mode_and_beats_a_mistuned_open_loop(params):
-    """Started at the part's nominal frequency on a part 10 % above it, the loop's
-    frequency is within 0.5 % of the part's mode after three half-periods, and
-    the closed-loop click costs less supply energy than the open-loop one at the
-    nominal frequency."""
+@pytest.mark.parametrize("params, off", [(LRAParameters(), 1.1), (LRAParameters(), 0.9),
+                                         (actuator("g1040003d"), 1.1)],
+                         ids=["draft+10%", "draft-10%", "g1040003d+10%"])
+def test_the_closed_loop_finds_the_mode(params, off):
+    """Started at the part's nominal frequency on a part 10 % off it, the loop's
+    frequency is within 0.5 % of the part's mode after three half-periods; on a
+    narrow part (the draft's LRA) 10 % above its nominal, the closed-loop click
+    costs less supply energy than the open-loop one at the nominal frequency.
+    (Not on every part: 10 % below, or on the wideband G1040003D, a 30 ms click
+    is too short for the detuning to cost more than the loop's sensing windows;
+    the book's driver chapter shows by how much.)"""
     from lra_lib import model
     from lra_lib.waveforms import closed_loop_run
 
-    part = networks.draft(params.replace(f_n=1.1 * params.f_n))
+    part = networks.draft(params.replace(f_n=off * params.f_n))
     mode = model.modes(part.system()).lra_frequency_hz
     run = closed_loop_run(part, 0.03, frequency=params.f_n)
     loop = 1 / (2 * run.half_periods)
     assert abs(loop[0] / mode - 1) > 0.01                 # it starts off the mode
     assert np.all(np.abs(loop[3:8] / mode - 1) < 0.005)
     closed = click(part, "closed-loop", 0.03, 1e-7, frequency=params.f_n)
-    open_ = click(part, "open-loop", 0.03, 1e-7, frequency=params.f_n)
-    assert closed.supply_energy < open_.supply_energy
     assert closed.copper_loss >= closed.copper_loss_limit
+    if params.r_e == LRAParameters().r_e and off > 1:
+        open_ = click(part, "open-loop", 0.03, 1e-7, frequency=params.f_n)
+        assert closed.supply_energy < open_.supply_energy
 
 
 @pytest.mark.parametrize("kwargs, fragment", [

@@ -48,6 +48,7 @@ import signal
 import sys
 import threading
 import warnings
+from pathlib import Path
 
 from .common import Parser, UsageError
 
@@ -163,6 +164,7 @@ def _main(argv=None) -> int:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", AccuracyWarning)
+            warnings.simplefilter("always", DeprecationWarning)
             deprecated = deprecated_options(args, getattr(command, "NETWORK", None))
             setup = setup_of(args, getattr(command, "NETWORK", None)) \
                 if hasattr(args, "set") else None
@@ -179,8 +181,11 @@ def _main(argv=None) -> int:
         return _error(f"{bad} is not finite in double precision: a parameter or amplitude "
                       f"is too extreme")
     result = jsonable(result)
-    notes = deprecated + list(dict.fromkeys(str(w.message) for w in caught
-                                            if issubclass(w.category, AccuracyWarning)))
+    package = str(Path(__file__).resolve().parents[1])
+    notes = deprecated + list(dict.fromkeys(
+        str(w.message) for w in caught if issubclass(w.category, AccuracyWarning)
+        or (issubclass(w.category, DeprecationWarning)        # an old name of the library's
+            and str(Path(w.filename).resolve()).startswith(package))))
     for note in notes:
         print(f"lra: warning: {note}", file=sys.stderr)
     try:

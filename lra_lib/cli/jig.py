@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .common import add_common, positive
 
-HELP = "the actuator on the datasheet's 100 g test jig"
+HELP = "the actuator on the datasheet's 100 g test jig, as its Figure 1 draws it"
 
 
 def add(sub):
@@ -30,6 +30,12 @@ def run(args, setup):
     from ..actuators import G1040003D, datasheet_check, jig_report
 
     params = setup.params
+    if setup.builder.values:
+        from .common import UsageError
+        given = ", ".join(sorted(setup.builder.values))
+        raise UsageError(f"--set: lra jig measures the actuator by its parameters (e.g. "
+                         f"--set k_foam=300, jig_arm=0.02); an element's value ({given}) "
+                         f"applies to lra steady --network jig and the other commands")
     mode = jig_report(params, args.voltage).mode_hz if args.ratio is not None else None
     f = args.frequency if args.frequency is not None else (
         None if args.ratio is None else args.ratio * mode)
@@ -45,6 +51,8 @@ def run(args, setup):
                              for k, v in row.items()} for row in datasheet_check(params)]
         out["datasheet_met"] = all(row["met"] for row in out["datasheet"])
         out["datasheet_source"] = G1040003D.source
+        out["current_typical_arms"] = G1040003D.current_typical_rms
+        out["current_typical_source"] = G1040003D.current_source
     # the JSON keeps every parameter; a person reads the jig network's own
     out["params"] = setup.params_json(own=not args.json)
     return out

@@ -44,10 +44,9 @@ def run(args, setup):
     net = setup.network(drive_of(args, setup))
     system = net.system()
     m = modes(system)
-    masses = {b.name: b.mass for b in net.bodies}
     act = net.actuator
     return {"network": net.name, "drive": system.input, "modes": m.as_records(),
             "lra_mode_frequency_hz": m.lra_frequency_hz,
             "lra_mode_damping_ratio": m.lra_damping_ratio,
             "two_mass_estimate_hz": float(setup.natural_frequency()) * math.sqrt(
-                1 + masses[act.moving] / masses[act.housing])}
+                1 + float(net.effective_mass(act.moving) / net.effective_mass(act.housing)))}

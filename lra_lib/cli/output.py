@@ -20,7 +20,7 @@ __all__ = ["split_unit", "human", "print_human", "jsonable", "first_not_finite",
 
 #: JSON key suffix -> unit: the library's table, and the datasheet's rms units.
 SUFFIX_UNITS = {suffix: unit for unit, suffix in UNIT_SUFFIXES.items() if suffix}
-SUFFIX_UNITS.update({"_m_s2": "m/s²", "_arms": "A rms", "_grms": "G rms", "_bytes": "B",
+SUFFIX_UNITS.update({"_m_s2": "m/s²", "_rad_s2": "rad/s²", "_kg_m2": "kg m²", "_arms": "A rms", "_grms": "G rms", "_bytes": "B",
                      "_percent": "%", "seconds": "s"})
 #: Standard gravity, for accelerations in g. [m/s²]
 STANDARD_GRAVITY = 9.80665
@@ -52,7 +52,10 @@ def human(key, value):
     if unit == "A rms":
         return name, eng(value, "A", 4) + " rms"
     if unit == "rad":
-        return name, f"{math.degrees(value):.1f}°"
+        degrees = math.degrees(value)
+        return name, f"{degrees:.1f}°" if abs(degrees) >= 1 else f"{degrees:.3g}°"
+    if unit.startswith("rad/") or unit == "kg m²":
+        return name, f"{value:.4g} {unit}"
     if unit == "m/s²":
         return name, f"{value:.4g}\u00a0m/s² ({value / STANDARD_GRAVITY:.3g}\u00a0g)"
     if " " in unit.partition("/")[0] or unit == "B":
