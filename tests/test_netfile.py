@@ -133,7 +133,7 @@ def test_readme_extension_examples_run(monkeypatch):
     readme = (EXAMPLES.parent / "README.md").read_text()
     blocks = readme.split("### Extending")[1].split("## The `lra` command")[0]
     codes = [b.split("```")[0] for b in blocks.split("```python")[1:]]
-    assert len(codes) == 2
+    assert len(codes) == 3
     for code in codes:
         namespace = {}
         exec(compile(code, "README.md", "exec"), namespace)   # noqa: S102 (our own README)
