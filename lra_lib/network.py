@@ -240,7 +240,8 @@ class Actuator:
     Attributes
     ----------
     moving, housing : str
-        The bodies it acts on.
+        The bodies it acts on, or points ``"<body>.<point>"`` of a
+        :class:`RigidBody` (the jig's ``"block.lra"``).
     stroke_limit : float, optional
         The largest stroke it allows; results that need more are flagged. [m]
     """
@@ -280,7 +281,8 @@ class Coil:
 
 @dataclass(frozen=True, eq=False)
 class Connection:
-    """A named flow: the power that ``body`` delivers into some springs and dampers.
+    """A named flow: the power that ``body`` (a body, or a rigid body's point)
+    delivers into some springs and dampers.
 
     For a spring ``k`` between ``body`` and another body ``o`` (or the
     ground) it is :math:`k(x_{body} - x_o)\\,v_{body}`; for a damper

@@ -60,7 +60,9 @@ class Roles:
         x3, the lumped skin mass); None without skin.
     touched : str or None
         The body the finger touches (the case of a phone), whose motion is
-        compared with perception thresholds; None without skin.
+        compared with perception thresholds; None without skin. This and
+        ``moving``, ``housing`` and ``skin_body`` may name a rigid body's
+        point, ``"<body>.<point>"``, whose signals are ``x_<body>_<point>``.
     resonator : tuple of str
         The stores of the actuator's own mass and spring (what recognises
         its mode).
