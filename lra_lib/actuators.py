@@ -105,7 +105,8 @@ G1040003D = Datasheet(
                    "typical (vendor datasheet as quoted on TI's E2E forum)")
 
 
-#: The jig's signal a datasheet's acceleration is: the accelerometer's, beside the LRA.
+#: The jig's signal a datasheet's acceleration is: the accelerometer's, beside the LRA
+#: (the jig network's ``sensor``, ``roles.sensor_acceleration``).
 SENSOR = "a_block_sensor"
 
 

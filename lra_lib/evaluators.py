@@ -69,9 +69,10 @@ class Variable:
 
 def _reported_signals(system):
     """The signals whose amplitudes a sweep reports (velocities follow from them)."""
-    housing = system.roles.housing_acceleration
+    measured = {system.roles.housing_acceleration, system.roles.sensor_acceleration}
     return [k for k in system.signals
-            if k.startswith("x_") or k in ("stroke", "force", "current", "voltage", housing)]
+            if k.startswith("x_") or k in ("stroke", "force", "current", "voltage")
+            or k in measured]
 
 
 def _common(system, energy_suffix, energy_unit, energy_text):

@@ -10,6 +10,7 @@ skin's::
     [network]                      # optional
     name = "phone"
     description = "an LRA in a phone held by four fingertips"
+    # sensor = "block.sensor"      # optional: where a test's accelerometer reads
 
     [bodies]                       # name = mass [kg], or a table
     lra = 0.005
@@ -72,7 +73,7 @@ SUFFIX = ".toml"
 
 _TOP = {"network", "bodies", "springs", "dampers", "actuator", "coil", "skin", "connections"}
 _KEYS = {
-    "network": {"name", "description", "drive"},
+    "network": {"name", "description", "drive", "sensor"},
     "body": {"m", "i", "points", "description"},
     "springs": {"name", "between", "k", "description"},
     "dampers": {"name", "between", "b", "description"},
@@ -274,10 +275,13 @@ def network_from_toml(text: str, source: str = "<network>", default_name: str = 
                                       _text(at, where, item, "description", "")))
 
     drive = _text(at, "[network]", head, "drive", "voltage" if coil is not None else "force")
+    sensor = _text(at, "[network]", head, "sensor", None)
+    if sensor is not None and sensor not in places:
+        raise at.error("[network]", f"sensor: {sensor!r} is not a body or a point")
     return _make(at, "", lambda: Network(
         name=name, bodies=tuple(bodies), actuator=actuator, springs=springs, dampers=dampers,
         coil=coil, drive=drive, connections=tuple(connections), skin=skin,
-        skin_motion=skin_body, touched=touched, description=description))
+        skin_motion=skin_body, touched=touched, description=description, sensor=sensor))
 
 
 def _make(at, where, build):

@@ -324,6 +324,9 @@ class Network:
         grasped object); by default the body of the ``skin_input``
         connection (the case of a phone), else ``skin_motion``.
     description : str
+    sensor : str, optional
+        Where a test's accelerometer reads, a body or a rigid body's point
+        (the jig's ``"block.sensor"``); the housing by default.
     aliases : tuple of (str, tuple of (str, float))
         Old value names kept working: ``(old, ((new, share), ...))`` sets
         each new value to ``share`` times the old one's, with a
@@ -350,6 +353,7 @@ class Network:
     description: str = ""
     touched: str | None = None
     aliases: tuple = ()
+    sensor: str | None = None
 
     def __post_init__(self):
         for attr in ("bodies", "springs", "dampers", "connections", "skin", "aliases"):
@@ -395,6 +399,8 @@ class Network:
             raise ValueError(f"skin_motion {self.skin_motion!r} is not a body (or a point)")
         if self.touched is not None and self.touched not in places:
             raise ValueError(f"touched {self.touched!r} is not a body (or a point)")
+        if self.sensor is not None and self.sensor not in places:
+            raise ValueError(f"sensor {self.sensor!r} is not a body (or a point)")
         attached = {e.name: e for e in self.springs + self.dampers}
         for c in self.connections:
             if c.body not in places:
@@ -846,7 +852,7 @@ class Network:
             b_m = sum((d.damping for d in self.dampers if {d.a, d.b} == {mv, hs}), 0.0)
             transducer = (coil.force_constant, coil.resistance, b_m)
         roles = Roles(moving=mv, housing=hs, skin=self.skin, skin_body=self.skin_motion,
-                      touched=self.touched_body, resonator=tuple(resonator),
+                      touched=self.touched_body, resonator=tuple(resonator), sensor=self.sensor,
                       stroke_limit=np.inf if limit is None else limit, transducer=transducer)
         drive = {"force": "force drive", "current": "current drive",
                  "voltage": "voltage drive"}[self.drive]

@@ -344,7 +344,7 @@ def jig(params=None, drive: str = "voltage") -> Network:
                             "foam on the LRA's side, as a damper"),
                  Damper("foam_far_damper", "block.foam_far", None, half(p.b_foam),
                         "foam on the far side, as a damper")),
-        skin=(), skin_motion=None,
+        skin=(), skin_motion=None, sensor="block.sensor",
         description="an LRA near one end of a 100 g test block on foam, which turns as "
                     "well as translates (the datasheet's Figure 1)",
         aliases=(("foam_spring.k", (("foam_near_spring.k", 0.5), ("foam_far_spring.k", 0.5))),

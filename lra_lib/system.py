@@ -74,6 +74,9 @@ class Roles:
         [N/A], coil resistance [ohm] and the mechanical damping across its
         motion [N s/m] (what bounds its efficiency,
         :func:`lra_lib.metrics.efficiency_limit`); None without a coil.
+    sensor : str or None
+        Where a test's accelerometer reads (the jig's ``"block.sensor"``);
+        None: on the housing.
     """
 
     moving: str
@@ -84,6 +87,7 @@ class Roles:
     touched: str | None = None
     stroke_limit: object = np.inf
     transducer: tuple | None = None
+    sensor: str | None = None
 
     @staticmethod
     def displacement(body: str) -> str:
@@ -135,8 +139,14 @@ class Roles:
 
     @property
     def housing_acceleration(self) -> str:
-        """The signal of the housing's acceleration (a datasheet's figure, on a jig)."""
+        """The signal of the housing's acceleration."""
         return self.acceleration(self.housing)
+
+    @property
+    def sensor_acceleration(self) -> str:
+        """The signal a test's accelerometer reads (a datasheet's figure, on a jig):
+        at :attr:`sensor`, or on the housing."""
+        return self.acceleration(self.sensor or self.housing)
 
     def exceeds_stroke(self, stroke):
         """Whether a stroke (a peak, or a sinusoid's amplitude) exceeds the limit. [bool]"""

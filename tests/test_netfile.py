@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lra_lib import LRAParameters, drives, energy_ledger, metrics, networks
-from lra_lib.actuators import actuator
+from lra_lib.actuators import SENSOR, actuator
 from lra_lib.cli import main
 from lra_lib.haptics import haptic_events
 from lra_lib.model import modes
@@ -258,6 +258,7 @@ def test_the_jig_file_is_the_shipped_jig(capsys):
     shipped = networks.jig(LRAParameters()).system()
     assert mine.states == shipped.states and set(mine.stores) == set(shipped.stores)
     assert "rotational_block" in mine.stores
+    assert mine.roles.sensor_acceleration == shipped.roles.sensor_acceleration == SENSOR
     np.testing.assert_allclose(mine.a, shipped.a, rtol=1e-12)
     s_mine, s_shipped = steady_state(mine, 160.0), steady_state(shipped, 160.0)
     assert float(s_mine.amplitude("a_block_sensor")) == pytest.approx(
