@@ -149,7 +149,14 @@ def vibration_envelope(x, dt: float, frequency: float) -> np.ndarray:
     if size % 2 == 0:
         quadrature[..., -1] = 0.0
     hilbert = scipy.fft.irfft(quadrature, n=size, axis=-1)[..., :n]
-    return np.hypot(filtered, hilbert)
+    largest = max(float(np.abs(filtered).max(initial=0.0)),
+                  float(np.abs(hilbert).max(initial=0.0)))
+    if not 1e-140 < largest < 1e140:
+        return np.hypot(filtered, hilbert)     # squares that would under- or overflow
+    # hypot's care costs four times the plain root, which these magnitudes do not need
+    out = filtered * filtered
+    out += hilbert * hilbert
+    return np.sqrt(out, out=out)
 
 
 def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> HapticEvent:
@@ -402,7 +409,7 @@ def _step_weight(m, q, dt):
     return (w + np.swapaxes(w, -1, -2)) / 2
 
 
-def _outputs(step, c, z0, n_steps, weight=None, block=32):
+def _outputs(step, c, z0, n_steps, weight=None, block=16):
     """``c z_k`` for ``k = 0 .. n_steps - 1`` along ``z_{k+1} = step z_k``, the state
     after ``n_steps``, and ``sum_k z_k^T weight_f z_k`` for each flow ``f`` of
     ``weight`` (events, flows, k, k) (0 without a weight).
@@ -702,11 +709,14 @@ def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record,
 def _interpolated_peak(r):
     """Largest ``|r|`` along the last axis, refined by the parabola through the
     largest sample and its neighbours (a sampled sine's peak to O((pi/spp)^4))."""
-    k = np.clip(np.argmax(np.abs(r), axis=-1), 1, r.shape[-1] - 2)[..., None]
+    magnitude = np.abs(r)
+    top = np.argmax(magnitude, axis=-1)[..., None]
+    largest = np.take_along_axis(magnitude, top, axis=-1)
+    k = np.clip(top, 1, r.shape[-1] - 2)
     sign = np.sign(np.take_along_axis(r, k, axis=-1))
     y0, y1, y2 = (sign * np.take_along_axis(r, k + d, axis=-1) for d in (-1, 0, 1))
     curvature = y0 - 2 * y1 + y2
     with np.errstate(invalid="ignore", divide="ignore"):
         refined = y1 - (y2 - y0) ** 2 / (8 * curvature)
     ok = (curvature < 0) & (refined >= y1)
-    return np.where(ok, refined, np.maximum(y1, np.abs(r).max(axis=-1, keepdims=True)))[..., 0]
+    return np.where(ok, refined, np.maximum(y1, largest))[..., 0]
