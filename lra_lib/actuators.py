@@ -306,7 +306,8 @@ class JigReport:
 
 
 def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
-               frequency: float | None = None, dt: float = 1.0e-5) -> JigReport:
+               frequency: float | None = None, dt: float = 1.0e-5,
+               network=None) -> JigReport:
     """Measure an actuator on the jig: steady acceleration and current, rise and fall.
 
     The steady figures come from the steady state; the rise and fall from a
@@ -324,10 +325,15 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
         Drive frequency; the LRA's mode on the jig by default. [Hz]
     dt : float
         Time step of the switched run. [s]
+    network : Network, optional
+        The jig, with a coil; its ``sensor`` is where the acceleration is read
+        (:attr:`~lra_lib.system.Roles.sensor_acceleration`). The shipped
+        :func:`~lra_lib.networks.jig` of ``params`` by default.
     """
     if not (np.isfinite(voltage_rms) and voltage_rms > 0):
         raise ValueError(f"voltage_rms must be finite and > 0 V, got {voltage_rms:g}")
-    system = jig(params, "voltage").system()
+    system = (jig(params) if network is None else network).with_drive("voltage").system()
+    sensor = system.roles.sensor_acceleration
     m = modes(system)
     f = m.lra_frequency_hz if frequency is None else float(frequency)
     if not (np.isfinite(f) and f > 0):
@@ -344,8 +350,8 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
     t = time_grid(on + max(12 * tau, 40 / f), dt)
     u = np.where(t < on, amp * np.sin(2 * np.pi * f * t), 0.0)
     traj = simulate(system, t, u)
-    env = envelope(traj[SENSOR], dt, f)
-    steady = float(s.amplitude(SENSOR))
+    env = envelope(traj[sensor], dt, f)
+    steady = float(s.amplitude(sensor))
     rise = float(t[np.argmax(env >= 0.5 * steady)])
     after = t >= on
     above = env[after] >= 0.1 * steady
@@ -359,8 +365,10 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
         params=params)
 
 
-def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D) -> list[dict]:
-    """Every line of a datasheet against the model of the actuator on the jig.
+def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D,
+                    network=None) -> list[dict]:
+    """Every line of a datasheet against the model of the actuator on the jig
+    (``network``: a jig of one's own, as :func:`jig_report` takes it).
 
     Returns
     -------
@@ -368,11 +376,11 @@ def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D) -> 
         ``line``, ``datasheet`` (the limit, as text), ``model`` (the value),
         ``unit`` and ``met``, one per line.
     """
-    rated = jig_report(params, datasheet.voltage_rms, datasheet.f0)
+    rated = jig_report(params, datasheet.voltage_rms, datasheet.f0, network=network)
     rows = []
     for f, least in sorted(datasheet.acceleration_min_grms.items()):
         a = rated.acceleration_grms if f == datasheet.f0 else \
-            jig_report(params, datasheet.voltage_rms, f).acceleration_grms
+            jig_report(params, datasheet.voltage_rms, f, network=network).acceleration_grms
         rows.append(dict(line=f"acceleration at {f:g} Hz", datasheet=f"≥ {least:g}",
                          model=a, unit="G rms", met=a >= least))
     rows.append(dict(line=f"current at {datasheet.f0:g} Hz",
@@ -387,8 +395,10 @@ def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D) -> 
                      met=rated.fall_time <= datasheet.fall_max))
     rows.append(dict(line="resonant frequency", datasheet=f"{datasheet.f0:g} ± 5",
                      model=rated.mode_hz, unit="Hz", met=abs(rated.mode_hz - datasheet.f0) <= 5))
+    limit = params.stroke_limit if network is None else network.actuator.stroke_limit
+    limit = np.inf if limit is None else limit
     rows.append(dict(line="stroke (peak) within the housing",
-                     datasheet=f"≤ {1e3 * params.stroke_limit:g} (assumed)",
+                     datasheet=f"≤ {1e3 * limit:g} (assumed)",
                      model=1e3 * rated.stroke_peak, unit="mm",
-                     met=rated.stroke_peak <= params.stroke_limit))
+                     met=rated.stroke_peak <= limit))
     return rows

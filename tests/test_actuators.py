@@ -1,5 +1,6 @@
 """A real LRA identified from its datasheet, checked against physics it was not fitted to."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -215,6 +216,43 @@ def test_actuator_option_on_other_commands(capsys):
     (["jig", "--actuator", "erm"], "invalid choice"),
 ])
 def test_cli_jig_bad_arguments(capsys, args, fragment):
+    assert main(args) == 2
+    out, err = capsys.readouterr()
+    assert fragment in err and len(err.strip().splitlines()) == 1 and out == ""
+
+
+def test_cli_jig_of_ones_own(capsys):
+    # a file of the shipped jig gives the shipped jig's report; element values apply
+    shipped = json.loads((main(["jig", "--actuator", "g1040003d", "--json"]),
+                          capsys.readouterr().out)[1])
+    jig_file = str(Path(__file__).resolve().parents[1] / "examples" / "jig.toml")
+    mine = json.loads((main(["jig", "--actuator", "g1040003d", "--json", "--jig", jig_file]),
+                       capsys.readouterr().out)[1])
+    for key in ("mode_hz", "acceleration_grms", "current_arms", "q_total", "stroke_peak_m"):
+        assert mine[key] == pytest.approx(shipped[key], rel=1e-9), key
+    assert mine["datasheet_met"] is True
+    assert main(["jig", "--json", "--set", "block.i=1e-2"]) == 0     # the block nearly
+    stiff = json.loads(capsys.readouterr().out)                        # only translates
+    assert main(["jig", "--json"]) == 0
+    turning = json.loads(capsys.readouterr().out)
+    assert stiff["acceleration_grms"] < 0.5 * turning["acceleration_grms"]
+
+
+def test_cli_jig_warns_beyond_the_stroke(capsys):
+    # the draft's LRA at the rated 2.5 V needs about 2 mm against its 0.5 mm
+    assert main(["jig", "--json"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["exceeds_stroke_limit"] is True
+    assert any("beyond the actuator's stroke limit" in w for w in out["warnings"])
+    assert "beyond the actuator's stroke limit" in captured.err
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["jig", "--jig", "jig.txt"], "invalid jig: 'jig.txt'"),
+    (["jig", "--jig", "missing.toml"], "cannot read the network file 'missing.toml'"),
+])
+def test_cli_jig_bad_files(capsys, args, fragment):
     assert main(args) == 2
     out, err = capsys.readouterr()
     assert fragment in err and len(err.strip().splitlines()) == 1 and out == ""

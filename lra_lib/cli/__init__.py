@@ -165,8 +165,10 @@ def _main(argv=None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", AccuracyWarning)
             warnings.simplefilter("always", DeprecationWarning)
+            fixed = command.network_of(args) if hasattr(command, "network_of") \
+                else getattr(command, "NETWORK", None)
             deprecated = deprecated_options(args, getattr(command, "NETWORK", None))
-            setup = setup_of(args, getattr(command, "NETWORK", None)) \
+            setup = setup_of(args, fixed) \
                 if hasattr(args, "set") else None
             result = command.run(args, setup)
     except (UsageError, ValueError, OSError, KeyError) as exc:

@@ -10,6 +10,10 @@ HELP = "the actuator on the datasheet's 100 g test jig, as its Figure 1 draws it
 def add(sub):
     p = sub.add_parser("jig", help=HELP, description=HELP + " (the network jig).")
     add_common(p, network=False)
+    p.add_argument("--jig", type=jig_choice, default=None, metavar="FILE.toml",
+                   help="a test jig of one's own, a network file with a coil (its "
+                        "[network] sensor names where the accelerometer reads; default: "
+                        "the shipped jig, as the datasheet draws it)")
     p.add_argument("--voltage", type=positive, default=2.5,
                    help="drive voltage, rms as a datasheet rates it [V rms] (default 2.5)")
     group = p.add_mutually_exclusive_group()
@@ -20,8 +24,22 @@ def add(sub):
     return p
 
 
-#: The network this command runs.
+#: The network this command runs, unless --jig gives one.
 NETWORK = "jig"
+
+
+def jig_choice(text):
+    """A network file's path."""
+    import argparse
+
+    if text.endswith(".toml"):
+        return text
+    raise argparse.ArgumentTypeError(f"invalid jig: {text!r} (give a network file NAME.toml)")
+
+
+def network_of(args):
+    """The jig the command line names: a file, or the shipped one."""
+    return args.jig or NETWORK
 
 
 def run(args, setup):
@@ -29,26 +47,31 @@ def run(args, setup):
 
     from ..actuators import G1040003D, datasheet_check, jig_report
 
+    from .common import UsageError, warn_stroke
+
     params = setup.params
-    if setup.builder.values:
-        from .common import UsageError
-        given = ", ".join(sorted(setup.builder.values))
-        raise UsageError(f"--set: lra jig measures the actuator by its parameters (e.g. "
-                         f"--set k_foam=300, jig_arm=0.02); an element's value ({given}) "
-                         f"applies to lra steady --network jig and the other commands")
-    mode = jig_report(params, args.voltage).mode_hz if args.ratio is not None else None
+    # the jig as built: the shipped one from the parameters, a file's as it is, with
+    # any element values --set gives (and --actuator's values on a file's actuator)
+    net = setup.network("voltage")
+    if net.coil is None:
+        raise UsageError(f"--jig: {args.jig} has no coil: a datasheet rates an LRA by its "
+                         f"voltage (add a [coil])")
+    mode = jig_report(params, args.voltage, network=net).mode_hz \
+        if args.ratio is not None else None
     f = args.frequency if args.frequency is not None else (
         None if args.ratio is None else args.ratio * mode)
-    r = jig_report(params, args.voltage, f)
+    r = jig_report(params, args.voltage, f, network=net)
     out = {"actuator": args.actuator or "draft", "frequency_hz": r.frequency,
            "voltage_rms_v": r.voltage_rms, "mode_hz": r.mode_hz,
            "acceleration_grms": r.acceleration_grms, "current_arms": r.current_arms,
            "q_total": r.q_total, "rise_time_s": r.rise_time, "fall_time_s": r.fall_time,
-           "stroke_peak_m": r.stroke_peak, "stroke_limit_m": params.stroke_limit,
-           "exceeds_stroke_limit": bool(setup.system().roles.exceeds_stroke(r.stroke_peak))}
+           "stroke_peak_m": r.stroke_peak, "stroke_limit_m": net.actuator.stroke_limit,
+           "exceeds_stroke_limit": warn_stroke(net.system(), r.stroke_peak,
+                                               "the steady stroke's peak")}
     if args.actuator == "g1040003d":
         out["datasheet"] = [{k: (v if not isinstance(v, np.bool_) else bool(v))
-                             for k, v in row.items()} for row in datasheet_check(params)]
+                             for k, v in row.items()}
+                            for row in datasheet_check(params, network=net)]
         out["datasheet_met"] = all(row["met"] for row in out["datasheet"])
         out["datasheet_source"] = G1040003D.source
         out["current_typical_arms"] = G1040003D.current_typical_rms
