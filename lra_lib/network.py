@@ -362,6 +362,10 @@ class Network:
         if not names:
             raise ValueError("a network needs at least one body")
         _unique(names, "body")
+        for name in names:
+            if not isinstance(name, str) or not name or "." in name:
+                raise ValueError(f"a body's name must be a non-empty text without '.' (which "
+                                 f"names a rigid body's point), got {name!r}")
         places = self.places
         listed = ", ".join(places)
 

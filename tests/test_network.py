@@ -363,6 +363,7 @@ def test_a_rigid_bodys_flows_stores_and_signals():
     (dict(actuator=Actuator("plate.a", "plate.b")), "two bodies"),
     (dict(actuator=Actuator("lra", "lra.a")), "not a body or a rigid body's point"),
     (dict(touched="plate.z"), "touched 'plate.z' is not a body"),
+    (dict(bodies=(Body("lra", 1.0), Body("plate.top", 1.0))), "without '.'"),
 ])
 def test_bad_rigid_networks(kwargs, match):
     base = dict(name="t", bodies=(Body("lra", 1.0), RigidBody("plate", 1.0, 1e-3,
