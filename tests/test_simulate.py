@@ -121,3 +121,23 @@ def test_bad_initial_state_and_batch():
         simulate(draft(), t, np.zeros_like(t), np.zeros(5))
     with pytest.raises(ValueError, match="one system"):
         simulate(draft(LRAParameters().batch(zeta=[0.1, 0.2])), t, np.zeros_like(t))
+
+
+def test_a_turning_jig_equals_forced_response():
+    # a network with a rigid body (the jig's block turns): the exact simulation
+    # against python-control's, and the sine's last periods against the steady state
+    from lra_lib.steady import steady_state
+
+    system = networks.jig(LRAParameters()).system()
+    t = drives.time_grid(1.5, 2e-5)
+    f = 159.7
+    u = np.sin(2 * np.pi * f * t)
+    _, y = control.forced_response(system.to_control(), t, u)
+    traj = simulate(system, t, u)
+    y = np.asarray(y)
+    assert np.all(np.abs(traj.x - y.T).max(axis=0) <= 1e-10 * np.abs(y).max(axis=1))
+    last = t > t[-1] - 10 / f                    # the foam's modes have died away (Q about 5)
+    s = steady_state(system, f)
+    for name in ("a_block_sensor", "theta_block"):
+        amplitude = 0.5 * np.ptp(traj[name][last])
+        assert amplitude == pytest.approx(float(s.amplitude(name)), rel=2e-3), name
