@@ -42,7 +42,7 @@ from .simulate import simulate
 from .steady import steady_state
 
 __all__ = ["STANDARD_GRAVITY", "Datasheet", "G1040003D", "G1040003D_POINT", "ACTUATORS", "actuator",
-           "identify", "JigReport", "jig_report", "datasheet_check", "envelope"]
+           "identify", "least_moving_mass", "JigReport", "jig_report", "datasheet_check", "envelope"]
 
 #: One "G" of a datasheet's acceleration. [m/s^2]
 STANDARD_GRAVITY = 9.80665
@@ -175,11 +175,19 @@ def identify(m1: float, q_total: float | None, acceleration_grms: float,
     """
     if (q_total is None) == (current_arms is None):
         raise ValueError("give exactly one of q_total and current_arms")
+    for name, value, unit in (("m1", m1, "kg"), ("acceleration_grms", acceleration_grms, "G"),
+                              ("q_total", q_total, ""), ("current_arms", current_arms, "A"),
+                              ("inductance", inductance, "H"),
+                              ("stroke_limit", stroke_limit, "m")):
+        if value is not None and not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be finite and > 0{' ' + unit if unit else ''}, "
+                             f"got {value!r}")
     base = (LRAParameters() if params is None else params).replace(
         m1=m1, r_e=datasheet.resistance, l_e=inductance, m_jig=datasheet.jig_mass,
         stroke_limit=stroke_limit)
     accel = acceleration_grms * STANDARD_GRAVITY
-    at_point = jig(base, "voltage").effective_mass("block.lra")
+    bench = jig(base, "voltage")
+    at_point = bench.effective_mass(bench.actuator.housing)     # the block's mass there
     f_n, zeta, bl = _guess(m1, accel, datasheet.f0, datasheet.voltage_rms,
                            datasheet.resistance, float(at_point), q_total, current_arms)
     target = (f"a total Q of {q_total:g}" if current_arms is None
@@ -199,7 +207,7 @@ def identify(m1: float, q_total: float | None, acceleration_grms: float,
         system = jig(p, "voltage").system()
         m = modes(system)
         s = steady_state(system, datasheet.f0, datasheet.voltage_rms * np.sqrt(2))
-        a = float(s.amplitude(SENSOR)) / np.sqrt(2)
+        a = float(s.amplitude(system.roles.sensor_acceleration)) / np.sqrt(2)
         third = (m.lra_damping_ratio * 2 * q_total - 1 if current_arms is None
                  else float(s.amplitude("current")) / np.sqrt(2) / current_arms - 1)
         return [m.lra_frequency_hz / datasheet.f0 - 1, a / accel - 1, third]
@@ -220,6 +228,54 @@ def identify(m1: float, q_total: float | None, acceleration_grms: float,
 #: travel in a 4 mm-high coin, assumed).
 G1040003D_POINT = dict(m1=0.0015, q_total=None, acceleration_grms=1.9, current_arms=0.145,
                        inductance=1.0e-4, stroke_limit=1.0e-3)
+
+
+def least_moving_mass(current_arms: float = G1040003D_POINT["current_arms"],
+                      datasheet: Datasheet = G1040003D, params: LRAParameters | None = None,
+                      bounds: tuple = (3.75e-4, 3e-3), tol: float = 1e-6, **point) -> float:
+    """The lightest moving mass whose actuator, identified at ``current_arms``,
+    meets every line of the datasheet but the stroke (whose limit is an
+    assumption). [kg]
+
+    A lighter slug needs a sharper resonance for the same acceleration; the
+    band lines are what it fails first. Found by bisection on the mass.
+
+    Parameters
+    ----------
+    current_arms : float
+        The current at f0 the identification meets. [A rms]
+    datasheet : Datasheet
+    params : LRAParameters, optional
+    bounds : (float, float)
+        A mass that fails and one that meets the lines. [kg]
+    tol : float
+        The bisection's width at the end. [kg]
+    **point
+        ``acceleration_grms``, ``inductance``, ``stroke_limit`` for
+        :func:`identify`; :data:`G1040003D_POINT`'s by default.
+
+    Raises
+    ------
+    ValueError
+        If the lower bound meets the lines or the upper one does not.
+    """
+    chosen = {k: G1040003D_POINT[k] for k in ("acceleration_grms", "inductance",
+                                              "stroke_limit")}
+    chosen.update(point)
+
+    def meets(m1):
+        p = identify(m1, None, datasheet=datasheet, params=params, current_arms=current_arms,
+                     **chosen)
+        return all(row["met"] for row in datasheet_check(p, datasheet)[:-1])
+
+    lo, hi = bounds
+    if meets(lo) or not meets(hi):
+        raise ValueError(f"the least moving mass is not between {lo:g} and {hi:g} kg at "
+                         f"{1e3 * current_arms:g} mA: widen the bounds")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if meets(mid) else (mid, hi)
+    return hi
 
 
 def actuator(name: str, params: LRAParameters | None = None) -> LRAParameters:

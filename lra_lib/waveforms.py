@@ -166,11 +166,8 @@ def _measure(waveform, system, t, u, duration, frequency, limit, scale_to):
     k = scale_to / peak
     led = energy_ledger(traj, window=1.0)
     dt = float(t[1] - t[0])
-    env = vibration_envelope(x, dt, frequency) * k
     perceived = peak * k
-    rise = float(t[np.argmax(env >= 0.9 * perceived)])
-    after = np.nonzero(env >= 0.1 * perceived)[0]
-    stop = max(float(t[after[-1]]) - duration, 0.0) if after.size else 0.0
+    rise, stop = _timing(t, vibration_envelope(x, dt, frequency) * k, perceived, duration)
     current = traj["current"] * k
     voltage = traj["voltage"] * k if "voltage" in system.signals else None
     return Click(waveform=waveform, drive_frequency_hz=frequency,
@@ -178,6 +175,15 @@ def _measure(waveform, system, t, u, duration, frequency, limit, scale_to):
                  copper_loss=float(led["copper_loss"]) * k**2, copper_loss_limit=limit,
                  perceived_displacement=perceived, rise_time=rise, stop_time=stop, t=t,
                  voltage=voltage, current=current, displacement=x * k)
+
+
+def _timing(t, envelope, perceived, drive_end):
+    """(rise, stop): when the envelope first reaches 90 % of the perceived
+    displacement, and how long after ``drive_end`` it last exceeds 10 % of it. [s]"""
+    rise = float(t[np.argmax(envelope >= 0.9 * perceived)])
+    after = np.nonzero(envelope >= 0.1 * perceived)[0]
+    stop = max(float(t[after[-1]]) - drive_end, 0.0) if after.size else 0.0
+    return rise, stop
 
 
 def _record(system, duration, dt, ring_time):
@@ -455,10 +461,7 @@ def closed_loop_click(network: Network, duration: float, target: float,
     uniform = np.interp(grid, t, x) * k
     f_loop = (1.0 / (2.0 * float(np.mean(run.half_periods[-6:-2])))
               if run.half_periods.size >= 6 else float(network.actuator_natural_frequency()))
-    env = vibration_envelope(uniform, dt, f_loop)
-    rise = float(grid[np.argmax(env >= 0.9 * target)])
-    after = np.nonzero(env >= 0.1 * target)[0]
-    stop = max(float(grid[after[-1]]) - run.drive_end, 0.0) if after.size else 0.0
+    rise, stop = _timing(grid, vibration_envelope(uniform, dt, f_loop), target, run.drive_end)
     limit = copper_loss_limit(network, duration, target)
     return Click(waveform="closed-loop", drive_frequency_hz=f_loop,
                  supply_energy=run.flows["supply"] * k**2,

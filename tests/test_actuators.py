@@ -151,6 +151,10 @@ def test_envelope_of_a_known_burst():
      "no positive mechanical damping"),
     (dict(m1=0.0015, q_total=None, acceleration_grms=1.9), "exactly one of"),
     (dict(m1=0.0015, q_total=4.0, acceleration_grms=1.9, current_arms=0.145), "exactly one of"),
+    (dict(m1=0.0015, q_total=None, acceleration_grms=-1.0, current_arms=0.145),
+     "acceleration_grms must be finite and > 0"),
+    (dict(m1=0.0015, q_total=None, acceleration_grms=1.9, current_arms=float("nan")),
+     "current_arms must be finite and > 0"),
 ])
 def test_impossible_targets_are_refused(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -214,6 +218,8 @@ def test_actuator_option_on_other_commands(capsys):
     (["jig", "--network", "hand"], "lra jig uses the jig network; leave out --network"),
     (["jig", "--voltage", "0"], "must be > 0"),
     (["jig", "--actuator", "erm"], "invalid choice"),
+    (["jig", "--jig", "jig.txt"], "invalid jig: 'jig.txt'"),
+    (["jig", "--jig", "missing.toml"], "cannot read the network file 'missing.toml'"),
 ])
 def test_cli_jig_bad_arguments(capsys, args, fragment):
     assert main(args) == 2
@@ -248,11 +254,20 @@ def test_cli_jig_warns_beyond_the_stroke(capsys):
     assert "beyond the actuator's stroke limit" in captured.err
 
 
-@pytest.mark.parametrize("args, fragment", [
-    (["jig", "--jig", "jig.txt"], "invalid jig: 'jig.txt'"),
-    (["jig", "--jig", "missing.toml"], "cannot read the network file 'missing.toml'"),
-])
-def test_cli_jig_bad_files(capsys, args, fragment):
-    assert main(args) == 2
-    out, err = capsys.readouterr()
-    assert fragment in err and len(err.strip().splitlines()) == 1 and out == ""
+
+def test_the_least_moving_mass_is_where_the_lines_start_to_hold():
+    # by another path than the bisection: identified just above and just below it,
+    # the first meets every line but the stroke, the second fails a band line
+    from lra_lib.actuators import least_moving_mass
+
+    m1 = least_moving_mass(tol=1e-7)
+    point = {k: G1040003D_POINT[k] for k in ("acceleration_grms", "inductance", "stroke_limit")}
+
+    def failing(mass):
+        p = identify(mass, None, current_arms=0.145, **point)
+        return {r["line"] for r in datasheet_check(p)[:-1] if not r["met"]}
+
+    assert failing(m1 * 1.001) == set()
+    assert failing(m1 * 0.999) & {"acceleration at 150 Hz", "acceleration at 200 Hz"}
+    with pytest.raises(ValueError, match="widen the bounds"):
+        least_moving_mass(bounds=(0.002, 0.003))

@@ -43,11 +43,6 @@ def run(args, setup):
         raise UsageError("--frequency applies to the open-loop and overdrive-brake waveforms "
                          "only")
     network = setup.network()
-    if network.coil is None:
-        raise UsageError(f"the {network.name} network has no coil: a click's copper loss needs "
-                         f"one")
-    if not network.skin:
-        raise UsageError(f"the {network.name} network has no skin: nothing feels the click")
     c = click(network, args.waveform, args.duration, args.target, args.frequency, args.dt)
     charge = c.supply_energy / SUPPLY_VOLTAGE
     touched = network.touched_body

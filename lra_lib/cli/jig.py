@@ -47,19 +47,17 @@ def run(args, setup):
 
     from ..actuators import G1040003D, datasheet_check, jig_report
 
-    from .common import UsageError, warn_stroke
+    from ..model import modes
+    from .common import warn_stroke
 
     params = setup.params
     # the jig as built: the shipped one from the parameters, a file's as it is, with
-    # any element values --set gives (and --actuator's values on a file's actuator)
+    # any element values --set gives (and --actuator's values on a file's actuator);
+    # a file without a coil is refused here, in one line
     net = setup.network("voltage")
-    if net.coil is None:
-        raise UsageError(f"--jig: {args.jig} has no coil: a datasheet rates an LRA by its "
-                         f"voltage (add a [coil])")
-    mode = jig_report(params, args.voltage, network=net).mode_hz \
-        if args.ratio is not None else None
-    f = args.frequency if args.frequency is not None else (
-        None if args.ratio is None else args.ratio * mode)
+    f = args.frequency
+    if args.ratio is not None:
+        f = args.ratio * modes(net.system()).lra_frequency_hz
     r = jig_report(params, args.voltage, f, network=net)
     out = {"actuator": args.actuator or "draft", "frequency_hz": r.frequency,
            "voltage_rms_v": r.voltage_rms, "mode_hz": r.mode_hz,
