@@ -74,12 +74,15 @@ class ResultTooLargeError(MemoryLimitError):
 def free_cores(window: float = 0.05) -> int:
     """The cores not busy with other work now (at least 1).
 
-    Measured, not guessed: over ``window`` seconds, the machine's busy CPU
-    time (``/proc/stat``) less this process's own, in cores, taken from the
-    cores this process may use. Neither the load average (which counts for a
-    minute the work that has just ended) nor the runnable count (which counts
-    BLAS threads spinning after a product) says it. Where ``/proc/stat`` is
-    not there, every core counts as free.
+    Measured, not guessed: the machine's busy CPU time (``/proc/stat``) less
+    this process's own, in cores, taken from the cores this process may use.
+    It is measured over the time since the last measurement if that was
+    between ``window`` seconds and :data:`_FREE_SPAN` ago (no waiting), over
+    ``window`` seconds slept now if longer ago, and the last answer is given
+    again within ``window`` of it. Neither the load average (which counts
+    for a minute the work that has just ended) nor the runnable count (which
+    counts BLAS threads spinning after a product) says it. Where
+    ``/proc/stat`` is not there, every core counts as free.
     """
     import os
 
@@ -87,31 +90,38 @@ def free_cores(window: float = 0.05) -> int:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):
         cores = os.cpu_count() or 1
-    now = time.monotonic()
-    if _FREE["until"] > now:
-        return _FREE["cores"]
 
-    def busy():
+    def sample():
         with open("/proc/stat") as fh:
             fields = [float(v) for v in fh.readline().split()[1:]]
         idle = fields[3] + (fields[4] if len(fields) > 4 else 0.0)
-        return sum(fields[:8]) - idle
+        return time.monotonic(), sum(fields[:8]) - idle, sum(os.times()[:2])
 
     try:
         ticks = os.sysconf("SC_CLK_TCK")
-        t0, b0, own0 = time.monotonic(), busy(), sum(os.times()[:2])
-        time.sleep(window)
-        t1, b1, own1 = time.monotonic(), busy(), sum(os.times()[:2])
-        others = max(0.0, (b1 - b0) / ticks - (own1 - own0)) / (t1 - t0)
+        now = sample()
+        before = _FREE["sample"]
+        if before is not None and now[0] - before[0] < window:
+            return _FREE["cores"]                      # measured a moment ago
+        if before is None or now[0] - before[0] > _FREE_SPAN:
+            before = now
+            time.sleep(window)
+            now = sample()
+        others = max(0.0, (now[1] - before[1]) / ticks - (now[2] - before[2])) / (
+            now[0] - before[0])
     except (OSError, ValueError, IndexError, AttributeError, ZeroDivisionError):
-        others = 0.0
+        now, others = None, 0.0
     free = max(1, min(cores, int(round(cores - others))))
-    _FREE.update(until=now + 1.0, cores=free)
+    _FREE.update(sample=now, cores=free)
     return free
 
 
-#: free_cores's last answer, kept for a second (a sweep asks once per call).
-_FREE = {"until": 0.0, "cores": 1}
+#: The longest time over which free_cores measures without sleeping: the span
+#: since its last measurement, if no longer than this. [s]
+_FREE_SPAN = 2.0
+#: free_cores's last reading of /proc/stat (time, machine's busy CPU, own CPU)
+#: [s] and its answer.
+_FREE = {"sample": None, "cores": 1}
 
 
 def single_threaded_blas():

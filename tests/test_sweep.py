@@ -158,3 +158,35 @@ def test_bad_study_arguments(kwargs, match):
 def test_bad_grids(grid, kwargs, match):
     with pytest.raises(ValueError, match=match):
         sweep(grid, **kwargs)
+
+
+def test_free_cores_sees_a_busy_process_and_does_not_wait_twice(monkeypatch):
+    """free_cores counts a CPU-bound process beside it as a busy core, and a
+    second call within its span measures since the first instead of sleeping."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    from lra_lib import checks
+
+    cores = len(os.sched_getaffinity(0))
+    if cores < 2 or not os.path.exists("/proc/stat"):
+        pytest.skip("needs two cores and /proc/stat")
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.3)
+        monkeypatch.setitem(checks._FREE, "sample", None)
+        # other work on the machine can only take more cores, never fewer
+        assert checks.free_cores(window=0.3) <= cores - 1
+    finally:
+        busy.kill()
+        busy.wait()
+    time.sleep(0.1)
+
+    def no_sleep(seconds):
+        raise AssertionError("free_cores slept although it had measured 0.1 s ago")
+
+    monkeypatch.setattr(checks.time, "sleep", no_sleep)
+    assert 1 <= checks.free_cores() <= cores
+    assert checks.free_cores() == checks._FREE["cores"]     # within the window: the last answer
