@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.fft
+import scipy.linalg
 import scipy.signal
 
 from .checks import check_sampling, free_cores, show, single_threaded_blas
@@ -23,7 +24,7 @@ from .ledger import energy_ledger
 from .linalg import expm
 from .metrics import exceeds_stroke_limit, peak
 from .model import check_resolved
-from .simulate import Trajectory, block_starts
+from .simulate import Trajectory
 from .system import LinearSystem
 
 __all__ = ["EVENT_KINDS", "HapticEvent", "HapticEvents", "event_metrics", "haptic_event",
@@ -134,28 +135,34 @@ def vibration_envelope(x, dt: float, frequency: float) -> np.ndarray:
         The vibration's frequency. [Hz]
     """
     x = np.asarray(x, dtype=float)
+    return _envelope(x, frequency * dt, np.float64)
+
+
+def _envelope(x, cycles_per_sample, dtype):
+    """:func:`vibration_envelope` with the vibration's frequency in cycles per
+    sample, its transforms in ``dtype`` (float32 for records scaled to their
+    peak: a few 1e-7 of it, and twice as fast)."""
     n = x.shape[-1]
     # padding of 16 periods: the filter's tails (a few periods of f/3) die out in it
-    pad = int(np.ceil(16 / (frequency * dt)))
+    pad = int(np.ceil(16 / cycles_per_sample))
     size = scipy.fft.next_fast_len(n + min(n, 2 * pad), real=True)
-    spectrum = scipy.fft.rfft(x, n=size, axis=-1)
-    sos = scipy.signal.butter(4, frequency / 3, "highpass", fs=1.0 / dt, output="sos")
-    freqs = scipy.fft.rfftfreq(size, dt)
-    _, h = scipy.signal.sosfreqz(sos, worN=freqs, fs=1.0 / dt)
-    spectrum = spectrum * np.abs(h) ** 2
+    spectrum = scipy.fft.rfft(x.astype(dtype, copy=False), n=size, axis=-1)
+    sos = scipy.signal.butter(4, cycles_per_sample / 3, "highpass", fs=1.0, output="sos")
+    _, h = scipy.signal.sosfreqz(sos, worN=scipy.fft.rfftfreq(size), fs=1.0)
+    spectrum *= (h.real ** 2 + h.imag ** 2).astype(dtype)
     filtered = scipy.fft.irfft(spectrum, n=size, axis=-1)[..., :n]
-    quadrature = spectrum * -1j
-    quadrature[..., 0] = 0.0
+    # the quadrature's spectrum is -1j times the filtered one, Nyquist and DC left out
+    spectrum *= spectrum.dtype.type(-1j)
+    spectrum[..., 0] = 0.0
     if size % 2 == 0:
-        quadrature[..., -1] = 0.0
-    hilbert = scipy.fft.irfft(quadrature, n=size, axis=-1)[..., :n]
-    largest = max(float(np.abs(filtered).max(initial=0.0)),
-                  float(np.abs(hilbert).max(initial=0.0)))
-    if not 1e-140 < largest < 1e140:
-        return np.hypot(filtered, hilbert)     # squares that would under- or overflow
-    # hypot's care costs four times the plain root, which these magnitudes do not need
+        spectrum[..., -1] = 0.0
+    hilbert = scipy.fft.irfft(spectrum, n=size, axis=-1)[..., :n]
     out = filtered * filtered
     out += hilbert * hilbert
+    largest = float(out.max(initial=0.0))
+    if not 1e-280 < largest < 1e280 and dtype == np.float64:
+        return np.hypot(filtered, hilbert)     # squares that under- or overflow
+    # hypot's care costs four times the plain root, which these magnitudes do not need
     return np.sqrt(out, out=out)
 
 
@@ -347,6 +354,9 @@ RECORD_TIME_CONSTANTS = 4.0
 #: An envelope still above this fraction of its peak in the record's last
 #: period was cut short: its event is sampled to RING_TIME_CONSTANTS. [-]
 ENVELOPE_AT_END = 0.03
+#: Rows of a phase's record in :func:`_outputs` (its width is the phase's
+#: length over this). [-]
+_ROWS = 16
 
 
 def _check_positive(name, value, unit=""):
@@ -384,81 +394,154 @@ def _input_map(n, count, omega, sine_gain, cosine_gain):
 
 
 def _step_weight(m, q, dt):
-    """``W`` with ``int_0^dt z^T Q z = z_0^T W z_0`` along ``dz/dt = M z``.
+    """``W`` with ``int_0^dt z^T Q z = z_0^T W z_0`` along ``dz/dt = M z``, and ``e^{M dt}``.
 
-    Van Loan's block exponential over a step short enough that no mode
-    grows by more than e (a coil's electrical pole is fast), then doubled up
-    to ``dt``: ``W(2h) = W(h) + E(h)^T W(h) E(h)``. ``q`` may carry a flows
-    axis before its last two: ``(events, flows, k, k)``.
+    Van Loan's block exponential ``E = exp([[-M^T, Q], [0, M]] h)``, whose
+    right-hand blocks give ``W(h) = E_22^T E_12`` and ``E_22 = e^{M h}``,
+    over a step ``h`` short enough that its Taylor polynomial of degree
+    :data:`_TAYLOR_DEGREE` is exact to round-off, then doubled up to ``dt``:
+    ``W(2h) = W(h) + E(h)^T W(h) E(h)``. The polynomial is summed by Horner's
+    rule on the blocks that matter (``E_11`` is never needed): three products
+    of the network's size a term, no solve, where the whole block
+    exponential by Padé costs eight of them and a solve twice their size.
+    The step is bounded by ``M``'s balanced 1-norm (a similarity by powers
+    of two, as in :func:`lra_lib.linalg.expm`, which does not change the
+    rounded sum, bounds every ``|lambda|`` and the series' terms far tighter
+    than ``M``'s own norm: a network's states mix units). ``q`` carries a
+    flows axis before its last two: ``(events, flows, k, k)``.
     """
     k = m.shape[-1]
-    rate = np.max(np.abs(m).sum(axis=-2), axis=-1)     # the 1-norm bounds every |lambda|
-    doublings = int(max(0, np.ceil(np.log2(max(1e-300, float(np.max(rate * dt)))))))
+    scale = np.abs(m).max(axis=0)
+    d = (scipy.linalg.matrix_balance(scale, permute=False, separate=True)[1][0]
+         if np.all(np.isfinite(scale)) else np.ones(k))
+    rate = np.max(np.abs(m * (d[None, None, :] / d[None, :, None])).sum(axis=-2), axis=-1)
+    doublings = int(max(0, np.ceil(np.log2(
+        max(1e-300, float(np.max(rate * dt))) / _TAYLOR_NORM))))
     h = dt / 2**doublings
-    mq = np.broadcast_to(m[:, None], q.shape)
-    big = np.zeros(q.shape[:-2] + (2 * k, 2 * k))
-    big[..., :k, :k] = -np.swapaxes(mq, -1, -2)
-    big[..., :k, k:] = q
-    big[..., k:, k:] = mq
-    e = expm(big * np.asarray(h)[:, None, None, None])
-    step = e[..., k:, k:]
-    w = np.swapaxes(step, -1, -2) @ e[..., :k, k:]
+    mh = m * h[:, None, None]
+    qh = q * h[:, None, None, None]
+    minus_mt = -np.swapaxes(mh, -1, -2)[:, None]
+    eye = np.eye(k)
+    # R_N = I + X / N, R_j = I + X R_{j+1} / j, R_1 the polynomial: its 12
+    # block is (X_11 R_12 + X_12 R_22) / j, its 22 block I + X_22 R_22 / j
+    r22 = eye + mh / _TAYLOR_DEGREE
+    r12 = qh / _TAYLOR_DEGREE
+    for j in range(_TAYLOR_DEGREE - 1, 0, -1):
+        r12 = (minus_mt @ r12 + qh @ r22[:, None]) / j
+        r22 = eye + mh @ r22 / j
+    step = r22
+    w = np.swapaxes(step, -1, -2)[:, None] @ r12
     for _ in range(doublings):
-        w = w + np.swapaxes(step, -1, -2) @ w @ step
+        w = w + np.swapaxes(step, -1, -2)[:, None] @ w @ step[:, None]
         step = step @ step
-    return (w + np.swapaxes(w, -1, -2)) / 2
+    return (w + np.swapaxes(w, -1, -2)) / 2, step
 
 
-def _outputs(step, c, z0, n_steps, weight=None, block=16):
-    """``c z_k`` for ``k = 0 .. n_steps - 1`` along ``z_{k+1} = step z_k``, the state
-    after ``n_steps``, and ``sum_k z_k^T weight_f z_k`` for each flow ``f`` of
-    ``weight`` (events, flows, k, k) (0 without a weight).
+#: The Taylor polynomial of :func:`_step_weight` and the largest balanced
+#: 1-norm of ``M h`` it is summed for: the remainder, below
+#: ``0.25^11 / 11! = 6e-15`` of the exponential, is round-off. [-]
+_TAYLOR_DEGREE, _TAYLOR_NORM = 10, 0.25
 
-    The states are not formed: block starts follow ``step^block``, and each
-    output within a block is one row of ``c step^j`` times its start.
+
+def _outputs(step, c, z0, n_steps, out, weight=None, rows=_ROWS):
+    """``c z_s`` for ``s = 0 .. n_steps - 1`` along ``z_{s+1} = step z_s``, written
+    to ``out[:, :, s]``; the state after ``n_steps``, and
+    ``sum_s z_s^T weight_f z_s`` for each flow ``f`` of ``weight``
+    (events, flows, n_z, n_z) (0 without a weight).
+
+    The states are not formed. The record is ``rows`` rows of ``width``
+    consecutive samples: sample ``j width + b`` is ``(c step^(j width)) z_b``,
+    so that the first ``width`` states and ``rows`` products ``c
+    step^(j width)`` give it all in one product per event. ``out`` is a view
+    ``(signals, events, >= n_steps + width)``: the last row may run up to
+    ``width - 1`` samples past ``n_steps``. The energy is ``z_0^T W_n z_0``,
+    with ``W_n = sum_s (step^s)^T weight step^s`` by doubling.
     """
     if n_steps == 0:
-        return np.zeros(c.shape[:-2] + (0, c.shape[-2])), z0, 0.0
-    block = max(1, min(block, n_steps))
-    n_full, rest = divmod(n_steps, block)
-    n_blocks = n_full + (rest > 0)
-    g = [c]
-    power = np.broadcast_to(np.eye(step.shape[-1]), step.shape)
-    cumulative = [np.zeros(weight.shape)] if weight is not None else None
-    for j in range(1, block + 1):
-        if weight is not None:
-            cumulative.append(cumulative[-1] + np.swapaxes(power, -1, -2)[:, None]
-                              @ weight @ power[:, None])
-        power = power @ step
-        if j < block:
-            g.append(c @ power)
-    g = np.stack(g, axis=-3)                           # (..., block, k, n_z)
-    # the block starts by the simulation's one recursion, with no input
-    nz = z0.shape[-1]
-    starts = block_starts(power, np.zeros(power.shape[:-2] + (nz, 1)),
-                          np.zeros(power.shape[:-2] + (n_blocks, 1)), z0)
-    k = g.shape[-2]
-    flat = g.reshape(g.shape[:-3] + (block * k, g.shape[-1]))
-    out = flat @ np.swapaxes(starts[..., :n_blocks, :], -1, -2)        # (..., block k, blocks)
-    out = out.reshape(out.shape[:-2] + (block, k, n_blocks))
-    out = np.moveaxis(out, -1, -3).reshape(out.shape[:-3] + (n_blocks * block, k))
-    out = out[..., :n_steps, :]
-    last = starts[..., n_full, :]
-    for _ in range(rest):
-        last = np.einsum("...ij,...j->...i", step, last)
+        return z0, 0.0
+    count, k, nz = c.shape
+    width = -(-n_steps // rows)                        # consecutive states
+    height = -(-n_steps // width)                      # rows needed, <= rows
+    powers = _doubling(step, width)
+    # z_0 .. z_{width-1}: the states known so far times the step to their count
+    starts = np.empty((count, width, nz))
+    starts[:, 0] = z0
+    for i, power in enumerate(powers):
+        have = 1 << i
+        if have >= width:
+            break
+        more = min(have, width - have)
+        np.matmul(starts[:, :more], np.swapaxes(power, -1, -2), out=starts[:, have:2 * have])
+    # c step^(j width), j < height, by doubling on step^width
+    leap = _doubling(_compose(powers, width), height)
+    lines = c[:, :, None, :]                           # (events, signals, j, n_z)
+    for power in leap:
+        m = lines.shape[2]
+        if m >= height:
+            break
+        lines = np.concatenate(
+            [lines, (lines.reshape(count, k * m, nz) @ power).reshape(count, k, m, nz)],
+            axis=2)[:, :, :height]
+    view = out[..., :height * width].reshape(out.shape[:-1] + (height, width))
+    np.matmul(lines, np.swapaxes(starts, -1, -2)[:, None], out=np.swapaxes(view, 0, 1))
+    # the state after n_steps: step^(q width) z_r
+    q, r = divmod(n_steps, width)
+    last = starts[:, r]
+    if q:
+        last = np.einsum("eij,ej->ei", _compose(leap, q), last)
     energy = 0.0
     if weight is not None:
-        full = starts[..., :n_full, :]
-        energy = np.einsum("ebi,efij,ebj->ef", full, cumulative[block], full)
-        if rest:
-            tail = starts[..., n_full, :]
-            energy = energy + np.einsum("ei,efij,ej->ef", tail, cumulative[rest], tail)
-    return out, last, energy
+        energy = _forms(_summed_weight(step, weight, n_steps), z0[:, :, None] * z0[:, None, :])
+    return last, energy
+
+
+def _doubling(step, n):
+    """``step^(2^i)`` for every ``2^i <= n`` (``n >= 1``), by squaring."""
+    powers = [step]
+    while 1 << len(powers) <= n:
+        powers.append(powers[-1] @ powers[-1])
+    return powers
+
+
+def _compose(powers, n):
+    """``step^n`` (``n >= 1``) from :func:`_doubling`'s powers."""
+    result = None
+    for i, power in enumerate(powers):
+        if n >> i & 1:
+            result = power if result is None else power @ result
+    return result
+
+
+def _summed_weight(step, weight, n):
+    """``W_n = sum_{s<n} (step^s)^T W step^s`` (events, flows, k, k), by doubling:
+    ``W_2m = W_m + (step^m)^T W_m step^m``, then composed over n's bits."""
+    total, covered = None, None                        # W_a, step^a
+    power, w = step, weight
+    bit = 0
+    while n >> bit:
+        if n >> bit & 1:
+            if total is None:
+                total, covered = w, power
+            else:
+                total = total + np.swapaxes(covered, -1, -2)[:, None] @ w @ covered[:, None]
+                covered = power @ covered
+        bit += 1
+        if n >> bit:
+            w = w + np.swapaxes(power, -1, -2)[:, None] @ w @ power[:, None]
+            power = power @ power
+    return total
+
+
+def _forms(weight, gram):
+    """``sum_ij W_fij G_ij`` for each event and flow: the quadratic forms of
+    ``weight`` (events, flows, k, k) summed over the states whose Gram matrix
+    (sum of ``z z^T``) is ``gram`` (events, k, k)."""
+    return (weight * gram[:, None]).sum(axis=(-2, -1))
 
 
 def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                   brake_cycles: float = 0, amplitude: float = 1.0,
-                  samples_per_period: int = 32, batch: int = 512, *, kind: str = "burst",
+                  samples_per_period: int = 32, batch: int = 256, *, kind: str = "burst",
                   flows: str = "sources", record: bool = False) -> HapticEvents:
     """Haptic events from rest: one per system of a batch, each at its own frequency.
 
@@ -473,10 +556,15 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     shorter step, exactly. The energies are the exact integrals of the
     flows' powers (Van Loan) to :func:`ring_down_time` (seven time
     constants), and the envelope is :func:`vibration_envelope` of the
-    sampled skin displacement: within about 1e-5 of a record seven time
-    constants long (tested), and an event whose envelope has not fallen
-    below :data:`ENVELOPE_AT_END` of its peak by the record's end is
-    sampled to the end.
+    sampled displacement of the touched surface: within about 1e-5 of a
+    record seven time constants long (tested), and an event whose envelope
+    has not fallen below :data:`ENVELOPE_AT_END` of its peak by the record's
+    end is sampled to the end. The envelope's transforms run in single
+    precision on each record scaled to its peak (within 1e-6 of the peak
+    of double precision's, tested; twice as fast), and every other figure
+    in double. Like the record's length, the zeros after a record depend
+    on the longest ring-down of its batch, and an envelope with them to
+    about 1e-5 (a pulse's, whose cut end carries the case's drift).
 
     Parameters
     ----------
@@ -492,7 +580,10 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     samples_per_period : int
         Samples per period of each event's frequency, >= 16. [-]
     batch : int
-        Events computed at once (memory: about ``batch`` x samples x 100 bytes).
+        Events computed at once (memory: about ``batch`` x samples x 100
+        bytes). The default keeps a batch's arrays under the C library's
+        largest reused allocation (32 MiB), so that a batch does not wait
+        on fresh pages from the system (at 512, a third of the time).
     kind : str
         ``"burst"`` or ``"pulse"`` (one rectangular pulse of half a period).
     flows : str
@@ -555,11 +646,19 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     size = flat_f.size
     a_all = np.broadcast_to(system.a, shape + system.a.shape[-2:]).reshape(
         (-1,) + system.a.shape[-2:])
-    ring = _ring_down_times(a_all) * flat_f                 # in periods
-    # events of similar ring-down computed together: each batch as long as its longest
-    order = np.argsort(ring, kind="stable")
-    groups = [order[lo:lo + batch] for lo in range(0, size, batch)]
     names = list(system.sources) if flows == "sources" else list(system.flows)
+    skin, skin_v = _skin_signals(system)
+    # every event's matrices, flat: the state equations, the flows' powers as
+    # forms on w = [x, u, du/dt], and the sampled signals as rows on w
+    forms = {}
+    for key, value, core in (
+            ("a", system.a, 2), ("b", system.b, 2), ("q_w", system.flow_matrices(names), 3),
+            ("c_w", system.signal_vectors(
+                [system.roles.perceived_displacement, "stroke", skin_v, skin]), 2)):
+        forms[key] = np.broadcast_to(value, shape + value.shape[-core:]).reshape(
+            (-1,) + value.shape[-core:])
+    sources_only = len(names) == len(system.sources)
+    touched_is_skin = skin == system.roles.perceived_displacement
 
     def run(idx, constants=RECORD_TIME_CONSTANTS):
         # the ring-down sampled for ``constants`` time constants, its energy to
@@ -569,10 +668,10 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                                         / RING_TIME_CONSTANTS)))
         # each event's record ends at its own time constants, whatever its batch
         record_end = (end_periods + ring[idx] * constants / RING_TIME_CONSTANTS) / flat_f[idx]
-        out = _event_batch(system, shape, idx, flat_f[idx], spp,
+        out = _event_batch({key: v[idx] for key, v in forms.items()}, flat_f[idx], spp,
                            phases + [(0.0, 0.0, True, n_rec / spp),
                                      (0.0, 0.0, None, (n_ring - n_rec) / spp)],
-                           end_periods, names, record, record_end)
+                           end_periods, sources_only, touched_is_skin, record, record_end)
         short = out.pop("end_envelope") > ENVELOPE_AT_END * out["peak_envelope"]
         if n_rec < n_ring and np.any(short):
             # an envelope not yet below its threshold (beats of close modes, say):
@@ -589,9 +688,18 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     # numpy's and scipy's kernels release the GIL: a thread per free core, each
     # with single-threaded BLAS
     # (the free cores are measured only when there is more than one batch)
-    threads = 1 if len(groups) == 1 else min(len(groups), free_cores())
+    n_groups = -(-size // batch)
+    threads = 1 if n_groups == 1 else min(n_groups, free_cores())
     with single_threaded_blas(), concurrent.futures.ThreadPoolExecutor(threads) as pool:
-        results = list(pool.map(run, groups))
+        ring = np.concatenate(list(pool.map(
+            lambda part: _ring_down_times(a_all[part]),
+            np.array_split(np.arange(size), threads)))) * flat_f      # in periods
+        # events of similar ring-down computed together: each batch as long as
+        # its longest, the longest first, so that no thread is left with one at
+        # the end
+        order = np.argsort(ring, kind="stable")
+        groups = [order[lo:lo + batch] for lo in range(0, size, batch)]
+        results = list(pool.map(run, groups[::-1]))[::-1]
     where = np.concatenate(groups)
     merged = {}
     for k in results[0]:
@@ -612,106 +720,127 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
                         **extra)
 
 
-def _event_batch(system, shape, idx, f, spp, phases, end_periods, names, record, record_end):
-    """One batch of :func:`haptic_events`: flat indices ``idx`` of the systems,
-    each event's skin displacement recorded up to its ``record_end`` [s]."""
-    a = np.broadcast_to(system.a, shape + system.a.shape[-2:]).reshape(
-        (-1,) + system.a.shape[-2:])[idx]
-    b = np.broadcast_to(system.b, shape + system.b.shape[-2:]).reshape(
-        (-1,) + system.b.shape[-2:])[idx]
-    n, count = a.shape[-1], len(idx)
+def _event_batch(forms, f, spp, phases, end_periods, sources_only, touched_is_skin, record,
+                 record_end):
+    """One batch of :func:`haptic_events`: the events' matrices ``forms`` (``a``,
+    ``b``, the flows' ``q_w`` and the signals' ``c_w``), each event's touched
+    displacement recorded up to its ``record_end`` [s]."""
+    a, b, q_w, c_w = forms["a"], forms["b"], forms["q_w"], forms["c_w"]
+    n, count = a.shape[-1], a.shape[0]
     omega = 2 * np.pi * f
     dt = 1.0 / (spp * f)
-    # the flows' powers as forms on z = [x, sin, cos]: w = [x, u, du/dt]
-    q_w = system.flow_matrices(names)
-    q_w = np.broadcast_to(q_w, shape + q_w.shape[-3:]).reshape((-1,) + q_w.shape[-3:])[idx]
-    skin, skin_v = _skin_signals(system)
-    c_w = system.signal_vectors([system.roles.perceived_displacement, "stroke", skin_v, skin])
-    c_w = np.broadcast_to(c_w, shape + c_w.shape[-2:]).reshape((-1,) + c_w.shape[-2:])[idx]
-    z = np.zeros((count, n + 2))
-    z[:, n + 1] = 1.0                                  # sin(0) = 0, cos(0) = 1
-    energy = np.zeros((count, len(names)))
-    records, offsets, start = [], [], 0.0
+    # the sampled phases' lengths: whole steps, and a shorter step where one
+    # ends between samples
+    plan = []
     for sine_gain, cosine_gain, oscillating, periods in phases:
         steps = periods * spp
         full = int(np.floor(steps + 1e-9))
         part = steps - full if steps - full > 1e-9 else 0.0
-        if full == 0 and not part:
-            continue
+        if full or part:
+            plan.append((sine_gain, cosine_gain, oscillating, steps, full, part))
+    n_samples = sum(full + bool(part) for *_, oscillating, _, full, part in plan
+                    if oscillating is not None) + 1
+    # (signals [touched, stroke, v, skin], events, samples), a last row's overrun after it
+    rec = np.empty((c_w.shape[-2], count, n_samples + n_samples // _ROWS + 1))
+    offsets = np.empty(n_samples)
+    z = np.zeros((count, n + 2))
+    z[:, n + 1] = 1.0                                  # sin(0) = 0, cos(0) = 1
+    energy = np.zeros((count, q_w.shape[1]))
+    free_step = None                                   # e^{A dt}, once known
+    at, start = 0, 0.0
+    for sine_gain, cosine_gain, oscillating, steps, full, part in plan:
+        driven = bool(sine_gain or cosine_gain)
+        if not driven and z.shape[-1] > n:
+            # the drive is off for good: the oscillator's states drop out
+            z = z[:, :n]
+        if driven:
+            om = omega if oscillating else np.zeros_like(omega)
+            m = _augmented(a, b, om, sine_gain, cosine_gain)
+            t_map = _input_map(n, count, om, sine_gain, cosine_gain)
+            c_z = c_w @ t_map
+        else:
+            m, t_map, c_z = a, None, np.ascontiguousarray(c_w[..., :n])
+        weigh = driven or not sources_only
+        if weigh:
+            q_z = (np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None] if driven
+                   else q_w[..., :n, :n])
         if oscillating is None:
             # the ring-down's unsampled end: only its flows' energies, exactly
-            if len(names) != len(system.sources):
-                m = _augmented(a, b, omega, 0.0, 0.0)
-                t_map = _input_map(n, count, omega, 0.0, 0.0)
-                q_z = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None]
-                w = _step_weight(m, q_z, steps * dt)
-                energy = energy + np.einsum("ei,efij,ej->ef", z, w, z)
+            if weigh:
+                w, _ = _step_weight(m, q_z, steps * dt)
+                energy = energy + _forms(w, z[:, :, None] * z[:, None, :])
             continue
-        om = omega if oscillating else np.zeros_like(omega)
-        m = _augmented(a, b, om, sine_gain, cosine_gain)
-        t_map = _input_map(n, count, om, sine_gain, cosine_gain)
-        driven = bool(sine_gain or cosine_gain)
-        sources_only = len(names) == len(system.sources)
-        weigh = driven or not sources_only
-        q_z = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None] if weigh else None
-        c_z = c_w @ t_map
         if full:
-            step = expm(m * dt[:, None, None])
-            weight = _step_weight(m, q_z, dt) if weigh else None
-            out, z, e = _outputs(step, c_z, z, full, weight)
+            if weigh:
+                weight, step = _step_weight(m, q_z, dt)
+            else:
+                weight = None
+                step = free_step if free_step is not None else expm(m * dt[:, None, None])
+            if free_step is None:
+                free_step = np.ascontiguousarray(step[:, :n, :n])
+            z, e = _outputs(step, c_z, z, full, rec[:, :, at:], weight)
             energy = energy + e
-            records.append(out)
-            offsets.append(start + np.arange(full))
+            offsets[at:at + full] = start + np.arange(full)
+            at += full
         if part:
             # the phase ends between samples: one shorter step, exact
-            records.append(np.einsum("ekz,ez->ek", c_z, z)[:, None])
-            offsets.append(np.array([start + full]))
+            rec[:, :, at] = np.einsum("ekz,ez->ke", c_z, z)
+            offsets[at] = start + full
+            at += 1
             h = part * dt
             if weigh:
-                w = _step_weight(m, q_z, h)
-                energy = energy + np.einsum("ei,efij,ej->ef", z, w, z)
-            z = np.einsum("eij,ej->ei", expm(m * h[:, None, None]), z)
+                w, step = _step_weight(m, q_z, h)
+                energy = energy + _forms(w, z[:, :, None] * z[:, None, :])
+            else:
+                step = expm(m * h[:, None, None])
+            z = np.einsum("eij,ej->ei", step, z)
         start += steps
-    rest = _input_map(n, count, omega, 0.0, 0.0)       # the drive off: the states only
-    records.append(np.einsum("ekz,ez->ek", c_w @ rest, z)[:, None])
-    offsets.append(np.array([start]))
-    rec = np.concatenate(records, axis=-2)   # (events, samples, [touched, stroke, v, skin])
-    t = np.concatenate(offsets)[None, :] * dt[:, None]
-    x, stroke, v = rec[..., 0], rec[..., 1], rec[..., 2]
-    peak_touched = _interpolated_peak(x)
-    peak_skin = peak_touched if skin == system.roles.perceived_displacement else \
-        _interpolated_peak(rec[..., 3])
-    kept = t <= record_end[:, None] * (1 + 1e-12)
-    x = np.where(kept, x, 0.0)
-    last = kept.sum(axis=-1) - 1
+    # the drive off: the states only
+    rec[:, :, at] = np.einsum("ekz,ez->ke", c_w[..., :n], z[:, :n])
+    offsets[at] = start
+    rec = rec[..., :n_samples]
+    peak_touched, peak_stroke, peak_v, peak_skin = _interpolated_peak(rec)
+    if touched_is_skin:
+        peak_skin = peak_touched
+    # the samples each event keeps, up to its own record_end: a prefix
+    kept = np.searchsorted(offsets, record_end / dt * (1 + 1e-12), side="right")
+    last = kept - 1
+    # each record scaled to its largest sample, so that single precision holds
+    # its envelope to 1e-7 of the peak whatever the drive's unit
+    scale = np.where(peak_touched > 0, peak_touched, 1.0)
+    x = np.multiply(rec[0], (1.0 / scale)[:, None], dtype=np.float32)
+    x *= np.arange(n_samples)[None, :] < kept[:, None]
     # in units of each event's own sample interval the cut-off f/3 is the same
     # for every event, so one filter serves the batch
-    env = vibration_envelope(x, 1.0, 1.0 / spp)
+    env = _envelope(x, 1.0 / spp, np.float32)
     top = env.max(axis=-1)
     above10, above90 = env >= 0.1 * top[:, None], env >= 0.9 * top[:, None]
-    rows = np.arange(count)
-    rise = t[rows, np.argmax(above90, axis=-1)] - t[rows, np.argmax(above10, axis=-1)]
-    last10 = t[rows, env.shape[-1] - 1 - np.argmax(above10[:, ::-1], axis=-1)]
+    first10, first90 = np.argmax(above10, axis=-1), np.argmax(above90, axis=-1)
+    rise = offsets[first90] * dt - offsets[first10] * dt
+    last10 = offsets[n_samples - 1 - np.argmax(above10[:, ::-1], axis=-1)] * dt
     drive_end = end_periods / f
-    out = dict(energies=energy, peak_envelope=top,
+    out = dict(energies=energy, peak_envelope=top * scale,
                end_envelope=np.take_along_axis(
                    env, np.maximum(last[:, None] - np.arange(spp)[None, :], 0), axis=-1
-               ).max(axis=-1),
+               ).max(axis=-1) * scale,
                peak_skin_displacement=peak_skin, peak_perceived_displacement=peak_touched,
-               peak_skin_velocity=_interpolated_peak(v), peak_stroke=_interpolated_peak(stroke),
+               peak_skin_velocity=peak_v, peak_stroke=peak_stroke,
                rise_time=rise, decay_time=np.maximum(last10 - drive_end, 0.0),
                drive_end=drive_end)
     if record:
-        out.update(t=t, envelope=env)
+        out.update(t=offsets[None, :] * dt[:, None], envelope=env * scale[:, None])
     return out
 
 
 def _interpolated_peak(r):
     """Largest ``|r|`` along the last axis, refined by the parabola through the
     largest sample and its neighbours (a sampled sine's peak to O((pi/spp)^4))."""
-    magnitude = np.abs(r)
-    top = np.argmax(magnitude, axis=-1)[..., None]
-    largest = np.take_along_axis(magnitude, top, axis=-1)
+    # the largest |r| from the largest and the smallest r, without forming |r|
+    # (the earlier sample where they tie, as argmax of |r| would give)
+    hi, lo = np.argmax(r, axis=-1)[..., None], np.argmin(r, axis=-1)[..., None]
+    r_hi, r_lo = np.take_along_axis(r, hi, axis=-1), -np.take_along_axis(r, lo, axis=-1)
+    top = np.where(r_hi > r_lo, hi, np.where(r_hi < r_lo, lo, np.minimum(hi, lo)))
+    largest = np.abs(np.take_along_axis(r, top, axis=-1))
     k = np.clip(top, 1, r.shape[-1] - 2)
     sign = np.sign(np.take_along_axis(r, k, axis=-1))
     y0, y1, y2 = (sign * np.take_along_axis(r, k + d, axis=-1) for d in (-1, 0, 1))

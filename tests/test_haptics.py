@@ -306,3 +306,87 @@ def test_a_record_cut_short_is_sampled_to_the_end(monkeypatch):
         # to the sample: within one sample interval of the full record's
         np.testing.assert_allclose(cut.decay_time, full.decay_time, atol=1.01 / (32 * f.min()))
         np.testing.assert_allclose(cut.rise_time, full.rise_time, atol=1.01 / (32 * f.min()))
+
+
+# --- the engine's kernels against their plain definitions --------------------
+
+from lra_lib import haptics as _haptics  # noqa: E402
+
+
+def _rotation_like(rng, count, n, radius):
+    """Steps whose powers neither blow up nor vanish: scaled orthogonal matrices."""
+    q = np.linalg.qr(rng.standard_normal((count, n, n)))[0]
+    return radius * q
+
+
+@pytest.mark.parametrize("n_steps", [1, 2, 3, 15, 16, 17, 31, 100, 257])
+def test_sampled_outputs_equal_the_plain_recursion(n_steps):
+    """_outputs (rows of consecutive samples, powers by doubling) against
+    z_{s+1} = step z_s sampled one step at a time, with the summed forms."""
+    rng = np.random.default_rng(n_steps)
+    count, nz, k = 3, 5, 4
+    step = _rotation_like(rng, count, nz, 0.995)
+    c = rng.standard_normal((count, k, nz))
+    z0 = rng.standard_normal((count, nz))
+    weight = rng.standard_normal((count, 2, nz, nz))
+    weight = weight + np.swapaxes(weight, -1, -2)
+    out = np.full((k, count, n_steps + n_steps // 16 + 1), np.nan)
+    last, energy = _haptics._outputs(step, c, z0, n_steps, out, weight)
+    z, samples, expected = z0.copy(), [], 0.0
+    for _ in range(n_steps):
+        samples.append(np.einsum("ekz,ez->ke", c, z))
+        expected = expected + np.einsum("ei,efij,ej->ef", z, weight, z)
+        z = np.einsum("eij,ej->ei", step, z)
+    np.testing.assert_allclose(out[..., :n_steps], np.stack(samples, axis=-1),
+                               rtol=0, atol=1e-12 * np.abs(samples).max())
+    np.testing.assert_allclose(last, z, rtol=0, atol=1e-12 * np.abs(z).max())
+    np.testing.assert_allclose(energy, expected, rtol=0,
+                               atol=1e-11 * np.abs(expected).max())
+
+
+def test_step_weight_equals_the_block_exponential():
+    """The Taylor-summed Van Loan weight and step of a stiff network (its coil's
+    pole decays by e^41 in one sample) against the whole block exponential."""
+    from lra_lib.linalg import expm
+
+    p = LRAParameters()
+    system = networks.draft(p.batch(zeta=np.array([0.01, 0.3])), "voltage").system()
+    f = np.array([150.0, 170.0])
+    n = system.n_states
+    omega, dt = 2 * np.pi * f, 1 / (32 * f)
+    m = _haptics._augmented(system.a, system.b, omega, 1.0, 0.0)
+    t_map = _haptics._input_map(n, 2, omega, 1.0, 0.0)
+    q_w = system.flow_matrices(list(system.flows))
+    q = np.swapaxes(t_map, -1, -2)[:, None] @ q_w @ t_map[:, None]
+    w, step = _haptics._step_weight(m, q, dt)
+    k = n + 2
+    for e in range(2):
+        np.testing.assert_allclose(step[e], expm(m[e] * dt[e]), rtol=0,
+                                   atol=1e-11 * np.abs(step[e]).max())
+        # Van Loan over dt/64 (no mode grows by more than e), doubled up
+        h = dt[e] / 64
+        for fl in range(q.shape[1]):
+            big = np.zeros((2 * k, 2 * k))
+            big[:k, :k], big[:k, k:], big[k:, k:] = -m[e].T, q[e, fl], m[e]
+            ex = expm(big * h)
+            s, ref = ex[k:, k:], ex[k:, k:].T @ ex[:k, k:]
+            for _ in range(6):
+                ref, s = ref + s.T @ ref @ s, s @ s
+            np.testing.assert_allclose(w[e, fl], (ref + ref.T) / 2, rtol=0,
+                                       atol=1e-10 * np.abs(ref).max())
+
+
+def test_single_precision_envelope_holds_to_1e6_of_its_peak():
+    """The batch's envelope (records scaled to their peak, transforms in
+    single precision) against double precision, on a braked burst."""
+    rng = np.random.default_rng(5)
+    t = np.arange(2000) / 32
+    burst = np.where(t < 6, np.sin(2 * np.pi * t) * np.minimum(t, 4) / 4,
+                     np.sin(2 * np.pi * t) * np.exp(-(t - 6) / 8))
+    x = burst * (1 + 0.01 * rng.standard_normal(t.size)) + 0.3 * np.exp(-t / 40)
+    exact = vibration_envelope(x, 1 / 32, 1.0)
+    single = _haptics._envelope((x / np.abs(x).max()).astype(np.float32)[None], 1 / 32,
+                                np.float32)[0]
+    assert single.dtype == np.float32
+    np.testing.assert_allclose(single * np.abs(x).max(), exact, rtol=0,
+                               atol=1e-6 * exact.max())
