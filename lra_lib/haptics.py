@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft
 import scipy.linalg
-import scipy.signal
 
 from .checks import check_sampling, free_cores, show, single_threaded_blas
 from .ledger import energy_ledger
@@ -147,9 +146,7 @@ def _envelope(x, cycles_per_sample, dtype):
     pad = int(np.ceil(16 / cycles_per_sample))
     size = scipy.fft.next_fast_len(n + min(n, 2 * pad), real=True)
     spectrum = scipy.fft.rfft(x.astype(dtype, copy=False), n=size, axis=-1)
-    sos = scipy.signal.butter(4, cycles_per_sample / 3, "highpass", fs=1.0, output="sos")
-    _, h = scipy.signal.sosfreqz(sos, worN=scipy.fft.rfftfreq(size), fs=1.0)
-    spectrum *= (h.real ** 2 + h.imag ** 2).astype(dtype)
+    spectrum *= _highpass_gain(size, cycles_per_sample / 3).astype(dtype)
     filtered = scipy.fft.irfft(spectrum, n=size, axis=-1)[..., :n]
     # the quadrature's spectrum is -1j times the filtered one, Nyquist and DC left out
     spectrum *= spectrum.dtype.type(-1j)
@@ -164,6 +161,16 @@ def _envelope(x, cycles_per_sample, dtype):
         return np.hypot(filtered, hilbert)     # squares that under- or overflow
     # hypot's care costs four times the plain root, which these magnitudes do not need
     return np.sqrt(out, out=out)
+
+
+def _highpass_gain(size, cutoff):
+    """``|H|^2`` at the ``rfft`` frequencies of ``size`` samples of the 4th-order
+    Butterworth high-pass at ``cutoff`` cycles per sample, as
+    ``scipy.signal.butter`` makes it (bilinear, prewarped):
+    ``1 / (1 + (tan(pi f_c) / tan(pi f))^8)``, without designing it."""
+    with np.errstate(divide="ignore"):
+        ratio = np.tan(np.pi * cutoff) / np.tan(np.pi * scipy.fft.rfftfreq(size))
+    return 1.0 / (1.0 + ratio ** 8)
 
 
 def event_metrics(traj: Trajectory, drive_end: float, frequency: float) -> HapticEvent:

@@ -390,3 +390,14 @@ def test_single_precision_envelope_holds_to_1e6_of_its_peak():
     assert single.dtype == np.float32
     np.testing.assert_allclose(single * np.abs(x).max(), exact, rtol=0,
                                atol=1e-6 * exact.max())
+
+
+@pytest.mark.parametrize("size, cutoff", [(3072, 1 / 96), (1001, 1 / 48), (4097, 0.01)])
+def test_highpass_gain_is_scipys_butterworth(size, cutoff):
+    import scipy.fft
+    import scipy.signal
+
+    sos = scipy.signal.butter(4, cutoff, "highpass", fs=1.0, output="sos")
+    _, h = scipy.signal.sosfreqz(sos, worN=scipy.fft.rfftfreq(size), fs=1.0)
+    np.testing.assert_allclose(_haptics._highpass_gain(size, cutoff), np.abs(h) ** 2,
+                               rtol=0, atol=1e-12)
