@@ -372,7 +372,7 @@ def closed_loop_run(network: Network, duration: float, frequency: float | None =
     # the first half-period, open loop, then drive and sense until the loop ends
     drive_len = half * (1 - window / 2)
     while True:
-        traj = run(driven, drive_len, sign, _with_current(driven, mech, i_state, state))
+        traj = run(driven, drive_len, sign, _with_current(driven, mech, state))
         keep(traj, driven, now)
         switch += 0.5 * inductance * float(traj.x[-1, i_state]) ** 2
         state = traj.x[-1, mech]
@@ -471,11 +471,10 @@ def closed_loop_click(network: Network, duration: float, target: float,
                  displacement=x * k)
 
 
-def _with_current(driven, mech, i_state, state):
+def _with_current(driven, mech, state):
     """The driven network's state from the mechanical one, the coil's current 0."""
     x = np.zeros(driven.n_states)
     x[mech] = state
-    x[i_state] = 0.0
     return x
 
 
