@@ -569,9 +569,11 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     end is sampled to the end. The envelope's transforms run in single
     precision on each record scaled to its peak (within 1e-6 of the peak
     of double precision's, tested; twice as fast), and every other figure
-    in double. Like the record's length, the zeros after a record depend
-    on the longest ring-down of its batch, and an envelope with them to
-    about 1e-5 (a pulse's, whose cut end carries the case's drift).
+    in double. The zeros after a record and the end of the integration
+    follow the longest ring-down of its batch: a pulse's envelope (whose
+    cut end carries the case's drift) depends on them to about 1e-5, and
+    the energies of ``flows="all"`` to about 1e-6; the input energy does
+    not (the drive has ended).
 
     Parameters
     ----------
