@@ -361,6 +361,9 @@ RECORD_TIME_CONSTANTS = 4.0
 #: An envelope still above this fraction of its peak in the record's last
 #: period was cut short: its event is sampled to RING_TIME_CONSTANTS. [-]
 ENVELOPE_AT_END = 0.03
+#: The figures of :func:`haptic_events` in proportion to the drive's amplitude.
+_DISPLACEMENTS = ("peak_envelope", "peak_skin_displacement", "peak_skin_velocity",
+                  "peak_stroke", "peak_perceived_displacement")
 #: Rows of a phase's record in :func:`_outputs` (its width is the phase's
 #: length over this). [-]
 _ROWS = 16
@@ -643,13 +646,16 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
         raise ValueError("record=True keeps the samples of one event: give one system")
     spp = int(samples_per_period)
     amplitude = float(amplitude)
+    # the events are computed for a unit drive and scaled after (the model is
+    # linear): an extreme amplitude then neither unbalances the exponentials
+    # nor under- or overflows the samples
     if kind == "burst":
         # (sine gain, cosine gain, oscillating, length in periods)
-        phases = [(amplitude, 0.0, True, float(n_cycles)),
-                  (-amplitude, 0.0, True, float(brake_cycles))]
+        phases = [(1.0, 0.0, True, float(n_cycles)),
+                  (-1.0, 0.0, True, float(brake_cycles))]
         end_periods = float(n_cycles) + float(brake_cycles)
     else:
-        phases = [(0.0, amplitude, False, 0.5)]
+        phases = [(0.0, 1.0, False, 0.5)]
         end_periods = 0.5
     flat_f = f.reshape(-1)
     size = flat_f.size
@@ -717,12 +723,21 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
         values = np.empty((size,) + results[0][k].shape[1:])
         values[where] = np.concatenate([r[k] for r in results])
         merged[k] = values.reshape(shape + results[0][k].shape[1:])
-    energies = merged.pop("energies")
+    unit = merged.pop("energies")
+    with np.errstate(over="ignore", under="ignore"):
+        energies = unit * np.float64(amplitude) ** 2
+        for k in _DISPLACEMENTS:
+            merged[k] = merged[k] * amplitude
+    if not (np.all(np.isfinite(energies) | ~np.isfinite(unit))
+            and all(np.all(np.isfinite(merged[k])) for k in _DISPLACEMENTS)):
+        raise ValueError(f"amplitude {show(amplitude)} makes the events' energies or "
+                         f"peaks overflow: the model is linear, so scale those of a "
+                         f"smaller amplitude (energies by its square)")
     by_flow = {name: energies[..., i] for i, name in enumerate(names)}
     input_energy = sum(by_flow[k] for k in system.sources)
     extra = {}
     if record:
-        extra = dict(t=results[0]["t"][0], envelope=results[0]["envelope"][0])
+        extra = dict(t=results[0]["t"][0], envelope=results[0]["envelope"][0] * amplitude)
     return HapticEvents(input_energy=input_energy,
                         exceeds_stroke_limit=exceeds_stroke_limit(system, merged["peak_stroke"]),
                         frequency=f, flows=by_flow if flows == "all" else None, **merged,
@@ -817,7 +832,8 @@ def _event_batch(forms, f, spp, phases, end_periods, sources_only, touched_is_sk
     # each record scaled to its largest sample, so that single precision holds
     # its envelope to 1e-7 of the peak whatever the drive's unit
     scale = np.where(peak_touched > 0, peak_touched, 1.0)
-    x = np.multiply(rec[0], (1.0 / scale)[:, None], dtype=np.float32)
+    x = np.empty((count, n_samples), np.float32)
+    np.divide(rec[0], scale[:, None], out=x, casting="same_kind")
     x *= np.arange(n_samples)[None, :] < kept[:, None]
     # in units of each event's own sample interval the cut-off f/3 is the same
     # for every event, so one filter serves the batch

@@ -401,3 +401,24 @@ def test_highpass_gain_is_scipys_butterworth(size, cutoff):
     _, h = scipy.signal.sosfreqz(sos, worN=scipy.fft.rfftfreq(size), fs=1.0)
     np.testing.assert_allclose(_haptics._highpass_gain(size, cutoff), np.abs(h) ** 2,
                                rtol=0, atol=1e-12)
+
+
+def test_an_extreme_amplitude_scales_the_unit_event():
+    """The events are computed for a unit drive and scaled: figures in
+    proportion to the amplitude, energies to its square, times unchanged,
+    from 1e-300 to 1e150; an amplitude whose energies overflow is refused."""
+    system = voltage(LRAParameters(zeta=0.05))
+    f = 151.67
+    unit = haptic_events(system, f, brake_cycles=1, flows="all")
+    for a in (1e-300, 1e150):
+        e = haptic_events(system, f, brake_cycles=1, amplitude=a, flows="all")
+        for name in _haptics._DISPLACEMENTS:
+            assert float(getattr(e, name)) == pytest.approx(float(getattr(unit, name)) * a,
+                                                            rel=1e-12)
+        for name, energy in e.flows.items():
+            assert float(energy) == pytest.approx(float(unit.flows[name]) * a * a, rel=1e-12,
+                                                  abs=1e-300)
+        assert float(e.rise_time) == float(unit.rise_time)
+        assert float(e.decay_time) == float(unit.decay_time)
+    with pytest.raises(ValueError, match="amplitude 1e\\+200 makes the events' energies"):
+        haptic_events(system, f, amplitude=1e200)
