@@ -429,3 +429,13 @@ def test_erm_human_output(capsys):
     _, out, _ = run(capsys, "erm", "--rated")
     assert re.search(r"speed\s+9,000\s+rpm", out)             # \s: a no-break space too
     assert re.search(r"unbalance\s+1\.822e-07\s+kg m", out)
+
+
+def test_rates_print_per_second_not_as_times():
+    """A key ending in _per_s is a rate: 'events/s 23,910', not '23.91 ks' (the
+    suffix _s read as seconds)."""
+    from lra_lib.cli.output import human
+
+    assert human("events_per_s", 23910.5) == ("events/s", "23,910")
+    assert human("clicks_per_s", 17.42) == ("clicks/s", "17.4")
+    assert human("seed_method_s", 27.2) == ("seed_method", "27.2\u00a0s")

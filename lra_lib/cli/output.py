@@ -21,7 +21,7 @@ __all__ = ["split_unit", "human", "print_human", "jsonable", "first_not_finite",
 #: JSON key suffix -> unit: the library's table, and the datasheet's rms units.
 SUFFIX_UNITS = {suffix: unit for unit, suffix in UNIT_SUFFIXES.items() if suffix}
 SUFFIX_UNITS.update({"_m_s2": "m/s²", "_rad_s2": "rad/s²", "_kg_m2": "kg m²", "_arms": "A rms", "_grms": "G rms", "_bytes": "B",
-                     "_percent": "%", "seconds": "s"})
+                     "_percent": "%", "seconds": "s", "_per_s": "/s"})
 #: Standard gravity, for accelerations in g. [m/s²]
 STANDARD_GRAVITY = 9.80665
 #: Keys that are shares of one energy in another: printed in percent.
@@ -60,6 +60,8 @@ def human(key, value):
         return name, f"{value:.4g}\u00a0m/s² ({value / STANDARD_GRAVITY:.3g}\u00a0g)"
     if unit == "rpm":
         return name, f"{value:,.0f}\u00a0rpm"
+    if unit == "/s":                                   # a rate: events, points, clicks
+        return f"{name}/s", f"{value:,.0f}" if abs(value) >= 100 else f"{value:.3g}"
     if " " in unit.partition("/")[0] or unit == "B":
         return name, f"{value:.4g}\u00a0{unit}"
     return name, eng(value, unit, 5 if unit == "Hz" else 4)
