@@ -439,3 +439,4 @@ def test_rates_print_per_second_not_as_times():
     assert human("events_per_s", 23910.5) == ("events/s", "23,910")
     assert human("clicks_per_s", 17.42) == ("clicks/s", "17.4")
     assert human("seed_method_s", 27.2) == ("seed_method", "27.2\u00a0s")
+    assert human("peak_rss_bytes", 347283456.0) == ("peak_rss", "331 MiB")

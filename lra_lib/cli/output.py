@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..checks import format_bytes
 from ..formatting import eng, percent, sci
 from ..io import UNIT_SUFFIXES
 from ..parameters import LRAParameters
@@ -62,7 +63,9 @@ def human(key, value):
         return name, f"{value:,.0f}\u00a0rpm"
     if unit == "/s":                                   # a rate: events, points, clicks
         return f"{name}/s", f"{value:,.0f}" if abs(value) >= 100 else f"{value:.3g}"
-    if " " in unit.partition("/")[0] or unit == "B":
+    if unit == "B":
+        return name, format_bytes(value)
+    if " " in unit.partition("/")[0]:
         return name, f"{value:.4g}\u00a0{unit}"
     return name, eng(value, unit, 5 if unit == "Hz" else 4)
 
