@@ -614,7 +614,8 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     ValueError
         For a system without skin, a frequency, amplitude or cycle count
         that is not finite and positive, fewer than 16 samples per period,
-        an undamped system, or ``record`` for more than one event.
+        an undamped system, ``record`` for more than one event, or an
+        amplitude whose energies or peaks overflow.
     """
     _skin_signals(system)
     check_resolved(system)
@@ -726,13 +727,14 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     unit = merged.pop("energies")
     with np.errstate(over="ignore", under="ignore"):
         energies = unit * np.float64(amplitude) ** 2
-        for k in _DISPLACEMENTS:
-            merged[k] = merged[k] * amplitude
-    if not (np.all(np.isfinite(energies) | ~np.isfinite(unit))
-            and all(np.all(np.isfinite(merged[k])) for k in _DISPLACEMENTS)):
+        scaled = {k: merged[k] * amplitude for k in _DISPLACEMENTS}
+    overflow = [np.any(np.isfinite(before) & ~np.isfinite(after)) for before, after in
+                [(unit, energies)] + [(merged[k], scaled[k]) for k in _DISPLACEMENTS]]
+    if any(overflow):
         raise ValueError(f"amplitude {show(amplitude)} makes the events' energies or "
                          f"peaks overflow: the model is linear, so scale those of a "
                          f"smaller amplitude (energies by its square)")
+    merged.update(scaled)
     by_flow = {name: energies[..., i] for i, name in enumerate(names)}
     input_energy = sum(by_flow[k] for k in system.sources)
     extra = {}
