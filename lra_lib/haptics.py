@@ -236,17 +236,27 @@ def ring_down_time(system: LinearSystem, time_constants: float = 7.0):
 
 def _ring_down_times(a, time_constants=7.0):
     """:func:`ring_down_time` of each system of a stack ``(k, n, n)``. [s]"""
+    return time_constants / _checked_decay(_slowest_decay(a))
+
+
+def _slowest_decay(a):
+    """The slowest decay rate of each system of a stack ``(k, n, n)``, inf
+    where no mode decays. [1/s]"""
     lam = np.linalg.eigvals(a)
     # A rigid-body eigenvalue is 0 up to round-off, and a double one (a lossless
     # network's drift) splits into +-sqrt(eps) |A|: neither rings down.
     scale = np.abs(lam).max(axis=-1, keepdims=True)
     decaying = np.where(lam.real < -1e-6 * scale, -lam.real, np.inf)
-    slowest = decaying.min(axis=-1)
+    return decaying.min(axis=-1)
+
+
+def _checked_decay(slowest):
+    """``slowest``, refused where a system has no decaying mode."""
     if not np.all(np.isfinite(slowest)):
         raise ValueError("the system has no damping: its vibration never dies away"
                          if slowest.size == 1 else
                          "a system of the batch has no damping: its vibration never dies away")
-    return time_constants / slowest
+    return slowest
 
 
 def haptic_event(system: LinearSystem, frequency: float, kind: str = "burst",
@@ -707,9 +717,9 @@ def haptic_events(system: LinearSystem, frequency, n_cycles: float = 4,
     n_groups = -(-size // batch)
     threads = 1 if n_groups == 1 else min(n_groups, free_cores())
     with single_threaded_blas(), concurrent.futures.ThreadPoolExecutor(threads) as pool:
-        ring = np.concatenate(list(pool.map(
-            lambda part: _ring_down_times(a_all[part]),
-            np.array_split(np.arange(size), threads)))) * flat_f      # in periods
+        slowest = np.concatenate(list(pool.map(
+            lambda part: _slowest_decay(a_all[part]), np.array_split(np.arange(size), threads))))
+        ring = RING_TIME_CONSTANTS / _checked_decay(slowest) * flat_f      # in periods
         # events of similar ring-down computed together: each batch as long as
         # its longest, the longest first, so that no thread is left with one at
         # the end
