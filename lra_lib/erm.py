@@ -406,7 +406,9 @@ def click(motor: ERM, duration: float, voltage: float | None = None) -> ERMClick
     duration : float
         How long the voltage is on, > 0. [s]
     voltage : float, optional
-        The step, > the starting voltage; the rated voltage by default. [V]
+        The step, above what overcomes the friction and at most ten times
+        the rated voltage (as :func:`steady` allows); the rated voltage by
+        default. [V]
 
     Returns
     -------
@@ -415,8 +417,11 @@ def click(motor: ERM, duration: float, voltage: float | None = None) -> ERMClick
     v = motor.rated_voltage if voltage is None else float(voltage)
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"a click's duration must be finite and > 0, got {duration!r} s")
-    i_f = motor.friction_torque / motor.speed_constant
-    if not (math.isfinite(v) and v > motor.resistance * i_f):
+    if not math.isfinite(v) or v > 10 * motor.rated_voltage:
+        raise ValueError(f"a click's voltage must be finite and at most ten times the "
+                         f"{motor.name}'s rated {motor.rated_voltage:g} V, got {v!r} V")
+    i_f = motor.running_current                 # friction's current: tau_f / k
+    if not v > motor.resistance * i_f:
         raise ValueError(f"{v!r} V does not start the {motor.name}: it needs more than "
                          f"{motor.resistance * i_f:.3g} V to overcome its friction")
     k, r, tau = motor.speed_constant, motor.resistance, motor.time_constant

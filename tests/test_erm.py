@@ -168,6 +168,9 @@ def test_refusals():
         erm.click(MOTOR, 0.05, 2.0)
     with pytest.raises(ValueError, match="duration"):
         erm.click(MOTOR, 0.0)
+    for voltage in (float("nan"), 1e6):
+        with pytest.raises(ValueError, match="at most ten times the DEV-3408E03's rated 3.6 V"):
+            erm.click(MOTOR, 0.05, voltage)
     with pytest.raises(ValueError, match="over ten times"):
         erm.steady(MOTOR, networks.draft(), 1e4)
     with pytest.raises(ValueError, match="speed"):
