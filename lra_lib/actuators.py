@@ -43,7 +43,7 @@ from .steady import steady_state
 
 __all__ = ["STANDARD_GRAVITY", "Datasheet", "G1040003D", "G1040003D_POINT", "TI_SLOA194A",
            "ACTUATORS", "actuator", "identify", "least_moving_mass", "JigReport", "jig_report",
-           "datasheet_check", "envelope"]
+           "datasheet_check", "lines_met", "STROKE_LINE", "envelope"]
 
 #: One "G" of a datasheet's acceleration. [m/s^2]
 STANDARD_GRAVITY = 9.80665
@@ -112,6 +112,10 @@ G1040003D = Datasheet(
 #: buzz's mean battery current per g [mA/g] (Table 2-3, DRV2603 EVM).
 TI_SLOA194A = {"lra_click_uah": (0.41, 0.68), "lra_click_g": (0.47, 1.32),
                "erm_click_uah": (0.72, 1.82), "lra_ma_per_g": 32.0, "erm_ma_per_g": 62.1}
+
+
+#: The line of :func:`datasheet_check` that is the stroke's, not the datasheet's.
+STROKE_LINE = "stroke (peak) within the housing"
 
 
 #: The jig's signal a datasheet's acceleration is: the accelerometer's, beside the LRA
@@ -275,7 +279,7 @@ def least_moving_mass(current_arms: float = G1040003D_POINT["current_arms"],
     def meets(m1):
         p = identify(m1, None, datasheet=datasheet, params=params, current_arms=current_arms,
                      **chosen)
-        return all(row["met"] for row in datasheet_check(p, datasheet)[:-1])
+        return lines_met(datasheet_check(p, datasheet), stroke=False)
 
     lo, hi = bounds
     if meets(lo) or not meets(hi):
@@ -397,7 +401,7 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
     """
     if not (np.isfinite(voltage_rms) and voltage_rms > 0):
         raise ValueError(f"voltage_rms must be finite and > 0 V, got {voltage_rms:g}")
-    system = (jig(params) if network is None else network).with_drive("voltage").system()
+    system = _jig_system(params, network)
     sensor = system.roles.sensor_acceleration
     m = modes(system)
     f = m.lra_frequency_hz if frequency is None else float(frequency)
@@ -430,6 +434,18 @@ def jig_report(params: LRAParameters, voltage_rms: float = 2.5,
         params=params)
 
 
+def lines_met(rows, stroke: bool = True) -> bool:
+    """Whether a :func:`datasheet_check` meets every line; with ``stroke=False``,
+    every line but the stroke's (whose limit is an assumption). [bool]"""
+    return all(bool(row["met"]) for row in rows
+               if stroke or row["line"] != STROKE_LINE)
+
+
+def _jig_system(params, network):
+    """The jig, voltage-driven: ``network``, or the shipped one of ``params``."""
+    return (jig(params) if network is None else network).with_drive("voltage").system()
+
+
 def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D,
                     network=None) -> list[dict]:
     """Every line of a datasheet against the model of the actuator on the jig
@@ -444,7 +460,7 @@ def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D,
     rated = jig_report(params, datasheet.voltage_rms, datasheet.f0, network=network)
     # the band's lines are steady accelerations: one steady state for them all (the
     # report's switched run is for the rise and the fall, at f0 only)
-    system = (jig(params) if network is None else network).with_drive("voltage").system()
+    system = _jig_system(params, network)
     band = sorted(datasheet.acceleration_min_grms.items())
     steady = steady_state(system, [f for f, _ in band], datasheet.voltage_rms * np.sqrt(2))
     accel = steady.amplitude(system.roles.sensor_acceleration) / np.sqrt(2) / STANDARD_GRAVITY
@@ -467,7 +483,7 @@ def datasheet_check(params: LRAParameters, datasheet: Datasheet = G1040003D,
                      model=rated.mode_hz, unit="Hz", met=abs(rated.mode_hz - datasheet.f0) <= 5))
     limit = params.stroke_limit if network is None else network.actuator.stroke_limit
     limit = np.inf if limit is None else limit
-    rows.append(dict(line="stroke (peak) within the housing",
+    rows.append(dict(line=STROKE_LINE,
                      datasheet=f"≤ {1e3 * limit:g} (assumed)",
                      model=1e3 * rated.stroke_peak, unit="mm",
                      met=rated.stroke_peak <= limit))

@@ -271,3 +271,14 @@ def test_the_least_moving_mass_is_where_the_lines_start_to_hold():
     assert failing(m1 * 0.999) & {"acceleration at 150 Hz", "acceleration at 200 Hz"}
     with pytest.raises(ValueError, match="widen the bounds"):
         least_moving_mass(bounds=(0.002, 0.003))
+
+
+def test_lines_met_leaves_out_only_the_stroke_when_asked():
+    from lra_lib.actuators import STROKE_LINE, actuator, datasheet_check, lines_met
+
+    rows = datasheet_check(actuator("g1040003d").replace(stroke_limit=1e-5))
+    failed = {r["line"] for r in rows if not r["met"]}
+    assert failed == {STROKE_LINE}                   # a 10 µm limit: only the stroke fails
+    assert not lines_met(rows) and lines_met(rows, stroke=False)
+    rows[0]["met"] = False                           # a band line failing counts either way
+    assert not lines_met(rows, stroke=False)
