@@ -131,10 +131,10 @@ def key_ranges(params: LRAParameters | None = None) -> dict:
         cost = [metrics.supply_per_squared(steady_state(
             networks.build(name, q, "voltage").system(), f), skin) for q in (damp, res)]
         out["same_frequency_ratio"] += list(cost[0] / cost[1])
-        real_net = networks.build(name, real.batch(**columns))
+        res_net, real_net = networks.build(name, res), networks.build(name, real.batch(**columns))
         f_real = model.lra_modes(real_net.system())[0]
         for motor in erm.counterweights().values():
-            out["erm_ratio"] += list(erm.supply_ratio(motor, networks.build(name, res), f))
+            out["erm_ratio"] += list(erm.supply_ratio(motor, res_net, f))
             out["real_erm_ratio"] += list(erm.supply_ratio(motor, real_net, f_real))
     return {k: (float(np.min(v)), float(np.max(v))) for k, v in out.items()}
 
@@ -295,7 +295,8 @@ def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, fl
 
 #: The key numbers the introduction's table gives; the conclusions list the rest.
 HEADLINE_KEYS = ("f_mode", "ee_resonant", "ee_resonant_kv", "ee_damped", "eta_resonant",
-                 "eta_resonant_kv", "same_frequency_ratio", "vca_ratio", "erm_ratio", "real_erm_ratio",
+                 "eta_resonant_kv", "same_frequency_ratio", "vca_ratio", "erm_ratio",
+                 "real_erm_ratio",
                  "low_loss_ratio", "detuning_draft", "click_resonant", "click_damped",
                  "real_ee", "parallel_over_series")
 
