@@ -13,6 +13,7 @@ missing), served from a local HTTP server, and checks that
 * every image has loaded (natural width > 0);
 * every internal link resolves, to a page and, with a fragment, to an id;
 * every figure's text is 9 pt or larger on the PDF's page;
+* no page of the PDF but a chapter's last is left mostly empty;
 
 and saves a full-page screenshot of each page under ``_build/screenshots/``.
 
@@ -312,6 +313,100 @@ def _pdf_or_skip(path):
         pytest.skip(f"{path.name} is not built (make pdf)")
     from pypdf import PdfReader
     return PdfReader(str(path))
+
+
+# A page's body as Chromium prints it: Letter less its 0.4 in margins. [pt]
+BODY_TOP, BODY_BOTTOM = (11 - 0.4) * 72, 0.4 * 72
+#: A page that does not end its chapter fills at least this share of its body. [-]
+FILLED_SHARE = 0.4
+_PAINTS = {"S", "s", "f", "F", "f*", "B", "B*", "b", "b*"}
+
+
+def _product(m, n):
+    a, b, c, d, e, f = m
+    p, q, r, s, t, u = n
+    return (a * p + b * r, a * q + b * s, c * p + d * r, c * q + d * s,
+            e * p + f * r + t, e * q + f * s + u)
+
+
+def _heights(stream, resources, reader, ctm=(1, 0, 0, 1, 0, 0), depth=0):
+    """The heights [pt] of everything a content stream marks: each glyph run's
+    baseline, each stroked or filled path's points (a clip, or a white fill,
+    marks nothing), each image's corners; forms (Chromium's figures) followed."""
+    from pypdf.generic import ContentStream
+
+    def at(m, x, y):
+        return m[1] * x + m[3] * y + m[5]
+
+    out, saved, path, white = [], [], [], False
+    text = line = (1, 0, 0, 1, 0, 0)
+    leading = 0.0
+    for operands, op in ContentStream(stream, reader).operations:
+        op = op.decode() if isinstance(op, bytes) else op
+        v = [float(x) for x in operands] if op in ("cm", "m", "l", "c", "v", "y", "re", "Tm",
+                                                   "Td", "TD", "TL") else None
+        if op == "q":
+            saved.append((ctm, white))
+        elif op == "Q" and saved:
+            ctm, white = saved.pop()
+        elif op == "cm":
+            ctm = _product(tuple(v), ctm)
+        elif op in ("rg", "g", "sc", "scn"):
+            try:
+                white = bool(operands) and all(float(x) >= 0.99 for x in operands)
+            except (TypeError, ValueError):
+                white = False
+        elif op in ("m", "l", "c", "v", "y"):
+            path += [at(ctm, v[i], v[i + 1]) for i in range(0, len(v), 2)]
+        elif op == "re":
+            path += [at(ctm, v[0], v[1]), at(ctm, v[0] + v[2], v[1] + v[3])]
+        elif op in _PAINTS:
+            out += [] if white and op in ("f", "F", "f*") else path
+            path = []
+        elif op == "n":
+            path = []
+        elif op == "BT":
+            text = line = (1, 0, 0, 1, 0, 0)
+        elif op == "Tm":
+            text = line = tuple(v)
+        elif op in ("Td", "TD"):
+            text = line = _product((1, 0, 0, 1, v[0], v[1]), line)
+            leading = -v[1] if op == "TD" else leading
+        elif op == "TL":
+            leading = v[0]
+        elif op in ("T*", "'", '"'):
+            text = line = _product((1, 0, 0, 1, 0, -leading), line)
+        if op in ("Tj", "TJ", "'", '"'):
+            out.append(at(_product(text, ctm), 0, 0))
+        elif op == "Do":
+            xobject = resources["/XObject"][operands[0]].get_object()
+            if xobject["/Subtype"] == "/Image":
+                out += [at(ctm, 0, 0), at(ctm, 1, 1)]
+            elif depth < 8:
+                matrix = tuple(float(x) for x in xobject.get("/Matrix", (1, 0, 0, 1, 0, 0)))
+                out += _heights(xobject, xobject.get("/Resources", resources), reader,
+                                _product(matrix, ctm), depth + 1)
+    return out
+
+
+def _filled(page, reader):
+    """The share of a printed page's body its content fills, from its top down."""
+    ys = [y for y in _heights(page.get_contents(), page["/Resources"], reader)
+          if BODY_BOTTOM < y <= BODY_TOP + 1]
+    return (BODY_TOP - min(ys)) / (BODY_TOP - BODY_BOTTOM) if ys else 0.0
+
+
+def test_no_page_is_left_mostly_empty():
+    """A figure, a table or a box too tall for what is left of a page moves to the
+    next; none may leave the page before it mostly empty, except at a chapter's end."""
+    reader = _pdf_or_skip(PDF)
+    starts = {reader.get_destination_page_number(item) for item in reader.outline}
+    n = len(reader.pages)
+    filled = [_filled(page, reader) for page in reader.pages]
+    empty = [(k + 1, round(share, 2)) for k, share in enumerate(filled)
+             if k + 1 < n and k + 1 not in starts and share < FILLED_SHARE]
+    assert not empty, f"pages (number, share filled) less than {FILLED_SHARE:.0%} full " \
+                      f"that do not end a chapter: {empty}"
 
 
 @pytest.mark.parametrize("path", [PDF, API_PDF], ids=["book", "api"])

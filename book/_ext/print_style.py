@@ -1,11 +1,27 @@
 """Sphinx extension: how a page prints (``make pdf`` prints every page with Chromium).
 
-A figure, a table or an equation is kept on one page; a heading stays with
-what follows it; the chapter's notebook download, a file of the build, is
-left out of print; and a page printed with ``?print`` opens its folds.
+A figure, a table, a box or an equation is kept on one page, unless it is
+taller than :data:`BREAKABLE_SHARE` of a page: a long table then breaks
+between its rows and a long box between its paragraphs, so that neither
+leaves most of the page before it empty. A heading stays with what follows
+it; the chapter's notebook download, a file of the build, is left out of
+print; and a page printed with ``?print`` opens its folds.
 """
 
+#: A table or a box taller than this share of a printed page's body may break
+#: across pages. [-]
+BREAKABLE_SHARE = 0.4
+#: The printed page's body: Chromium's Letter page less its 0.4 in margins. [CSS px]
+BODY_HEIGHT_PX = round((11 - 2 * 0.4) * 96)
+
+
 PRINT_CSS = """<style media="print">
+.lra-breakable, .bd-main .bd-content table.lra-breakable, .admonition.lra-breakable {
+  break-inside: auto; page-break-inside: auto; overflow: visible; }
+.pst-scrollable-table-container { overflow: visible; }
+.lra-breakable tr, .lra-breakable > p, .lra-breakable li { break-inside: avoid;
+  page-break-inside: avoid; }
+.lra-breakable thead { display: table-header-group; }
 figure, table, .math-wrapper, mjx-container[display="true"], .cell_output img {
   break-inside: avoid; page-break-inside: avoid; }
 figure img, .cell_output img { max-height: 21cm; object-fit: contain; }
@@ -21,8 +37,14 @@ if (new URLSearchParams(location.search).has("print")) {
     document.querySelectorAll("details").forEach(d => { d.open = true; });
     document.querySelectorAll(".toggle-hidden").forEach(e => e.classList.remove("toggle-hidden"));
   });
+  // laid out at about the printed width: a table or a box too tall to move whole
+  window.addEventListener("load", () => {
+    document.querySelectorAll("table, .admonition").forEach(e => {
+      if (e.getBoundingClientRect().height > %(share)s * %(body)s) e.classList.add("lra-breakable");
+    });
+  });
 }
-</script>"""
+</script>""" % {"share": BREAKABLE_SHARE, "body": BODY_HEIGHT_PX}
 
 
 def _page(app, pagename, templatename, context, doctree):

@@ -218,9 +218,16 @@ def build_pdf(root: Path | None = None) -> int:
     return 0
 
 
+#: The window a page is laid out in before it prints: the printed page's body
+#: (Letter less Chromium's 0.4 in margins) in CSS px, so that what the page
+#: measures of itself (book/_ext/print_style.py) is what prints.
+PRINT_WINDOW = f"{round((8.5 - 0.8) * 96)},{round((11 - 0.8) * 96)}"
+
+
 def _chromium_print(chromium, url, target) -> bool:
     command = [chromium, "--headless=new", "--no-sandbox", "--disable-gpu",
                "--no-pdf-header-footer", "--virtual-time-budget=20000",
+               f"--window-size={PRINT_WINDOW}",
                "--run-all-compositor-stages-before-draw", f"--print-to-pdf={target}", url]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     return done.returncode == 0 and Path(target).exists()
