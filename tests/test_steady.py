@@ -121,6 +121,22 @@ def test_broadcast_grid():
     assert metrics.ee(s)[11, 7] == pytest.approx(float(metrics.ee(one)), rel=1e-12)
 
 
+def test_flows_formed_when_read_equal_their_forms():
+    """Each mean power, formed on first read, is 1/2 Re(w^H Q w) of the phasors."""
+    system = networks.draft(LRAParameters(zeta=0.03)).system("voltage")
+    s = steady_state(system, FREQS)
+    w = s.components
+    for name in reversed(list(system.flows)):            # any order of reading
+        q = system.flows[name].dense()
+        direct = sum(0.5 * q[i, j] * np.real(w[i] * np.conj(w[j]))
+                     for i in range(q.shape[0]) for j in range(q.shape[1]) if q[i, j])
+        np.testing.assert_allclose(s.flows[name], direct, rtol=1e-12, atol=1e-18)
+        assert s.flows[name] is s.flows[name]
+    assert list(s.flows) == list(system.flows) and len(s.flows) == len(system.flows)
+    with pytest.raises(KeyError):
+        s.flows["no_such_flow"]
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"frequency_hz": 0.0}, "frequency_hz must be finite and > 0 Hz"),
     ({"frequency_hz": np.nan}, "frequency_hz must be finite and > 0 Hz"),

@@ -53,7 +53,9 @@ def _eliminate(mat, rhs):
 
     ``mat[i][j]`` and ``rhs[i]`` are arrays (or None for a structural zero)
     that broadcast together. No pivoting: the points whose pivots are tiny
-    relative to their rows come back flagged.
+    relative to their rows (or whose squared magnitude is not finite) come
+    back flagged. Each pivot is inverted once, as ``conj(p) / |p|^2``, and
+    multiplied: a complex division costs about ten multiplications.
     """
     r = len(rhs)
     mat = [list(row) for row in mat]
@@ -65,15 +67,18 @@ def _eliminate(mat, rhs):
     scale = [functools.reduce(np.maximum, [size(v) for v in row if v is not None], 0.0)
              for row in mat]
     bad = False
+    inverse = [None] * r
     for k in range(r):
         piv = mat[k][k]
         if piv is None:
             raise ZeroDivisionError
-        bad = bad | ~(size(piv) > PIVOT_RTOL**2 * scale[k])     # tiny, or nan
+        square = size(piv)
+        bad = bad | ~((square > PIVOT_RTOL**2 * scale[k]) & np.isfinite(square))
+        inverse[k] = np.conj(piv) * (1.0 / square)
         for i in range(k + 1, r):
             if mat[i][k] is None:
                 continue
-            factor = mat[i][k] / piv
+            factor = mat[i][k] * inverse[k]
             for j in range(k + 1, r):
                 if mat[k][j] is not None:
                     mat[i][j] = (-factor * mat[k][j] if mat[i][j] is None
@@ -87,7 +92,7 @@ def _eliminate(mat, rhs):
         for j in range(k + 1, r):
             if mat[k][j] is not None:
                 acc = acc - mat[k][j] * x[j]
-        x[k] = acc / mat[k][k]
+        x[k] = acc * inverse[k]
         bad = bad | ~np.isfinite(x[k])
     return x, bad
 
@@ -112,6 +117,7 @@ def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarr
     """
     w = 2 * np.pi * _check_frequency(frequency_hz)
     jw = np.asarray(1j * w)
+    over_jw = -1j * (1.0 / w)           # 1 / (j w), by a real division
     n = system.n_states
     positions = {p: v for p, v in system.kinematics}
     for i, j, value in system.a_terms.entries:
@@ -133,7 +139,7 @@ def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarr
         if i in positions:
             continue
         if j in positions:
-            add(where[i], where[positions[j]], -value / jw)
+            add(where[i], where[positions[j]], -value * over_jw)
         else:
             add(where[i], where[j], -value + 0j)
     rhs = [None] * r
@@ -167,7 +173,7 @@ def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarr
             y = [np.array(np.broadcast_to(v, batch), dtype=complex) for v in y]
             for k in range(r):
                 y[k][mask] = redo[:, k]
-    return [np.broadcast_to(y[where[positions[s]]] / jw if s in positions else y[where[s]],
+    return [np.broadcast_to(y[where[positions[s]]] * over_jw if s in positions else y[where[s]],
                             batch) for s in range(n)]
 
 
@@ -209,8 +215,8 @@ class SteadyState(FlowBalance):
     components : list of ndarray of complex
         Phasors of ``w = [x, u, du/dt]``: the states (phases relative to the
         input), the input and its slope, each broadcast to one shape.
-    flows : dict of str -> ndarray
-        Mean power of every flow. [W]
+    flows : Mapping of str -> ndarray
+        Mean power of every flow, each formed when first read. [W]
     system : LinearSystem
     """
 
@@ -296,6 +302,30 @@ class _Amplitudes(Mapping):
         return len(self._state.system.signals)
 
 
+class _Flows(Mapping):
+    """Flow name -> mean power [W], each formed when first read: a sweep that
+    asks for two figures forms the flows they and the balance need, not all."""
+
+    def __init__(self, system, real, imag):
+        self._system, self._real, self._imag = system, real, imag
+        self._products, self._cache = {}, {}
+
+    def __getitem__(self, name):
+        if name not in self._cache:
+            terms = self._system.flows[name]        # KeyError for a flow it has not
+            self._cache[name] = terms.mean_product(self._real, self._imag, self._products)
+        return self._cache[name]
+
+    def __iter__(self):
+        return iter(self._system.flows)
+
+    def __len__(self):
+        return len(self._system.flows)
+
+    def __repr__(self):
+        return f"<mean powers of {', '.join(self._system.flows)}>"
+
+
 def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0,
                  check: bool = True) -> SteadyState:
     """Steady state of a system under ``amplitude * cos(2 pi f t)``.
@@ -349,8 +379,7 @@ def steady_state(system: LinearSystem, frequency_hz, amplitude=1.0,
     u = np.broadcast_to(amp + 0j, shape)
     w = x + [u, np.broadcast_to(2j * np.pi * f * amp, shape)]
     real, imag = [c.real for c in w], [c.imag for c in w]
-    cache = {}
-    flows = {k: t.mean_product(real, imag, cache) for k, t in system.flows.items()}
+    flows = _Flows(system, real, imag)
     if check:
         _check_balance(system, flows, real, imag)
     return SteadyState(frequency_hz=np.broadcast_to(f, shape), input=amp + 0j, components=w,

@@ -21,7 +21,9 @@ def add(sub):
     p.add_argument("--sweeps", action="store_true",
                    help="also time design-space sweeps: steady-state points per second on a "
                         "6-parameter grid, a --large-points grid in bounded memory (its peak "
-                        "resident memory measured), and batched haptic events per second")
+                        "resident memory measured), batched haptic events per second, one "
+                        "click of each waveform, and the modes and a steady state of a "
+                        "chain of 1,000 bodies")
     p.add_argument("--large-points", type=positive, default=1e8,
                    help="points of the large grid of --sweeps (default 1e8)")
     p.add_argument("--load", type=int, default=0, metavar="N",

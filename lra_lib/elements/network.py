@@ -61,6 +61,7 @@ jig and for a file with a coil).
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import warnings
 from dataclasses import dataclass
@@ -339,11 +340,7 @@ class Network:
             check_place("the actuator acts on", end)
         if self.body_of(act.moving) == self.body_of(act.housing):
             raise ValueError("the actuator's moving mass and housing must be two bodies")
-        if self.drive not in DRIVES:
-            raise ValueError(f"drive must be one of {', '.join(DRIVES)}, got {self.drive!r}")
-        if self.drive != "force" and self.coil is None:
-            raise ValueError(f"network {self.name!r} has no coil: a {self.drive} drive needs "
-                             f"one (drive it with a force)")
+        self._check_drive()
         attached = {e.name: e for e in self.two_terminals}
         for c in self.connections:
             if c.body not in places:
@@ -423,8 +420,24 @@ class Network:
 
     # -------------------------------------------------------------- variants
     def with_drive(self, drive: str) -> "Network":
-        """The same network, whose system has the input ``drive`` when none is named."""
-        return dataclasses.replace(self, drive=drive)
+        """The same network, whose system has the input ``drive`` when none is named.
+
+        Only the drive is checked again: the elements' stamps (which do not
+        depend on it) are shared with this network, not formed anew.
+        """
+        if drive == self.drive:
+            return self
+        out = copy.copy(self)
+        object.__setattr__(out, "drive", drive)
+        out._check_drive()
+        return out
+
+    def _check_drive(self):
+        if self.drive not in DRIVES:
+            raise ValueError(f"drive must be one of {', '.join(DRIVES)}, got {self.drive!r}")
+        if self.drive != "force" and self.coil is None:
+            raise ValueError(f"network {self.name!r} has no coil: a {self.drive} drive needs "
+                             f"one (drive it with a force)")
 
     def extended(self, *elements, name: str | None = None, **changes) -> "Network":
         """A network with more bodies, elements or connections.
