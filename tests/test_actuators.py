@@ -188,6 +188,7 @@ def test_jig_report_refuses_bad_drives(kwargs, match):
         jig_report(LRAParameters(), **kwargs)
 
 
+@pytest.mark.slow
 def test_cli_jig_meets_the_datasheet(capsys):
     assert main(["jig", "--actuator", "g1040003d", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -27,6 +27,7 @@ def test_every_number_names_its_chapter_and_unit(numbers):
         assert n.label and n.text
 
 
+@pytest.mark.slow
 def test_numbers_against_the_closed_form(numbers):
     # by the draft's model solved by hand (closed_forms), not by the steady state the
     # key numbers are computed with
@@ -117,6 +118,7 @@ def test_the_fair_non_resonant_rival_keeps_the_lras_damper():
         assert q.m1 == p.m1 and q.bl == p.bl and q.r_e == p.r_e
 
 
+@pytest.mark.slow
 def test_the_headline_spread_covers_both_skins(numbers):
     from lra_lib.book.answers import key_ranges
 

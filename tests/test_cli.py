@@ -203,6 +203,7 @@ def test_bad_arguments_give_one_line(capsys, args, fragment):
     assert "Traceback" not in err and out == ""
 
 
+@pytest.mark.slow
 def test_plot_unknown_quantity(capsys, tmp_path):
     data = tmp_path / "s.nc"
     run(capsys, "sweep", "--nratio", "2", "--nzeta", "2", "--method", "steady", "--out", str(data))
@@ -470,6 +471,7 @@ def test_human_numbers_have_no_exponent_letters(capsys):
         assert "-0.00" not in out and " ohm" not in out
 
 
+@pytest.mark.slow
 def test_answers_prints_each_headline_with_its_interval(capsys):
     from lra_lib.cli.answers import CASES
     from lra_lib.studies.uncertainty import ANSWERS, CASES as LIBRARY_CASES
@@ -498,6 +500,7 @@ def test_answers_prints_each_headline_with_its_interval(capsys):
     assert code == 2 and "would take about" in err and "lower --cycles" in err
 
 
+@pytest.mark.slow
 def test_the_peers_bench_reports_each_tools_time_and_residual(capsys):
     # the library's exact ledger against python-control, scipy.signal.lsim (trapezoid
     # energies) and solve_ivp (energies as states), each with its own residual

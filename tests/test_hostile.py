@@ -625,6 +625,7 @@ def _json_with_warnings(capsys, args):
     return json.loads(out), err
 
 
+@pytest.mark.slow
 def test_a_closed_loop_that_does_not_lock_says_so(capsys):
     # started at 1 Hz, the loop follows its own slow back-EMF: it reports the
     # frequency it ran at, not the actuator's, and warns

@@ -68,6 +68,7 @@ def test_a_curve_made_by_the_model_gives_back_its_actuator(tmp_path):
     assert max(abs(r) for r in fit.residuals["typical curve"]) < 1e-4
 
 
+@pytest.mark.slow
 def test_the_interval_scales_with_the_figures_uncertainty(tmp_path):
     # linear propagation of the reading uncertainty: twice the sigma, twice the width
     narrow = identify_part(read_part(_synthetic(tmp_path, 0.02))).fits["curve"].interval
@@ -104,6 +105,7 @@ def test_the_moving_mass_is_carried_as_an_ensemble(tmp_path):
     assert fit.ensemble["f_n"][1] - fit.ensemble["f_n"][0] > 1.0     # the mode's f_n moves
 
 
+@pytest.mark.slow
 def test_the_g1040003d_fits_its_typical_curve_and_meets_its_lines():
     fit = identify_part(read_part(PARTS / "g1040003d.toml"))
     curve = fit.fits["jinlong_curve"]
@@ -120,6 +122,7 @@ def test_the_g1040003d_fits_its_typical_curve_and_meets_its_lines():
     assert checked["lines_met"] and checked["curves_met"]
 
 
+@pytest.mark.slow
 def test_identify_writes_an_actuator_that_jig_checks_against_the_part(tmp_path, capsys):
     out = tmp_path / "g.toml"
     plot = tmp_path / "g.png"
@@ -176,6 +179,7 @@ def test_a_bad_part_file_is_refused_with_its_reason(tmp_path, text, message):
         read_part(_write(tmp_path, text))
 
 
+@pytest.mark.slow
 def test_the_command_refuses_what_it_cannot_use(tmp_path, capsys):
     code, out, err = run(capsys, "identify", str(tmp_path / "missing.toml"), ok=False)
     assert code == 2 and err.count("\n") == 1 and "cannot read the part file" in err
@@ -200,6 +204,7 @@ def test_the_human_table_names_what_is_not_identified(capsys):
     assert "95 % interval" in out and "fitting VG1040003D" in err
 
 
+@pytest.mark.slow
 def test_a_curve_made_on_a_rocking_block_gives_back_its_actuator(tmp_path):
     # the curve made with the LRA 7.5 mm above the block's mid-height and the sensor 7.5 mm
     # below, fitted with those heights as the part file's values: the actuator comes back;

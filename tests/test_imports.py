@@ -124,6 +124,7 @@ def test_imports_follow_the_layers(path):
     assert not _violations(path)
 
 
+@pytest.mark.slow
 def test_nothing_below_imports_the_book_or_the_command():
     offenders = [str(p.relative_to(PACKAGE)) for p in _files()
                  if _layer(_unit(p)) in ("elements", "analysis", "studies")
@@ -131,6 +132,7 @@ def test_nothing_below_imports_the_book_or_the_command():
     assert not offenders
 
 
+@pytest.mark.slow
 def test_the_import_graph_has_no_cycle():
     # graphlib's own topological sort finds any cycle, between layers and between modules
     import graphlib

@@ -463,6 +463,7 @@ def _rocking_jig_lagrangian():
 
 
 @pytest.mark.parametrize("drive", ["force", "voltage"])
+@pytest.mark.slow
 def test_the_rocking_jig_equals_lagranges(drive, monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "_lagrangian_model",
                         lambda name: _rocking_jig_lagrangian())

@@ -23,6 +23,7 @@ def test_the_drafts_preset_is_table_1():
     assert actuator("draft") == p
 
 
+@pytest.mark.slow
 def test_the_g1040003d_file_is_its_identification():
     # the file holds the fit of the datasheet's jig to the datasheet's own typical curve
     # (lra identify, set jinlong_curve): fitted again here, it must agree to the solver's

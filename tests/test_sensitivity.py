@@ -49,6 +49,7 @@ def test_physics_the_indices_must_show():
     assert st.loc["ee", "zeta"] == st.loc["ee"].max()
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_indices():
     a = sobol_indices("kelvin_voigt", n=16, seed=3)
     b = sobol_indices("kelvin_voigt", n=16, seed=3)

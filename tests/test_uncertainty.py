@@ -17,6 +17,7 @@ def answers():
     return uncertainty.headline_answers(n=16)
 
 
+@pytest.mark.slow
 def test_central_values_are_the_books_key_numbers(answers):
     from lra_lib.book.answers import key_numbers
 
@@ -74,6 +75,7 @@ def test_the_erms_unbalance_per_point_is_a_motor_of_its_own():
             float(erm.supply_ratio(motors[which], net, f)), rel=1e-9)
 
 
+@pytest.mark.slow
 def test_identifications_are_the_books_and_the_parts_fits():
     from lra_lib.analysis.identification import identify_part, read_part
 
