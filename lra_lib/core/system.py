@@ -292,10 +292,12 @@ class Terms:
         What the mean power is the cancellation of (a spring's reactive power,
         say): the round-off of :meth:`mean_product` is a few ``eps`` of it.
         """
-        total = 0.0
+        total, size = 0.0, {}
         for i, j, value in self.entries:
-            total = total + np.abs(value) * np.hypot(real[i], imag[i]) * np.hypot(real[j],
-                                                                                   imag[j])
+            for k in (i, j):
+                if k not in size:
+                    size[k] = _magnitude(real[k], imag[k])
+            total = total + np.abs(value) * size[i] * size[j]
         return 0.5 * np.asarray(total)
 
     def linear(self, w) -> np.ndarray:
@@ -311,6 +313,17 @@ class Terms:
         return Terms(self.shape, tuple(
             (i, j, np.broadcast_to(v, batch)[index] if np.ndim(v) else v)
             for i, j, v in self.entries))
+
+
+def _magnitude(real, imag):
+    """``hypot(real, imag)``, formed once along the axes where both repeat one value
+    (a broadcast input's zero strides), then broadcast back."""
+    real, imag = np.asarray(real), np.asarray(imag)
+    shape = np.broadcast_shapes(real.shape, imag.shape)
+    real, imag = np.broadcast_to(real, shape), np.broadcast_to(imag, shape)
+    index = tuple(slice(0, 1) if a == 0 and b == 0 else slice(None)
+                  for a, b in zip(real.strides, imag.strides))
+    return np.broadcast_to(np.hypot(real[index], imag[index]), shape)
 
 
 def _part(w, i):
