@@ -37,6 +37,8 @@ ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 SHOTS = ROOT / "_build" / "screenshots"
 CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
+#: A browser over every page, and the PDF read page by page: over a minute.
+pytestmark = pytest.mark.slow
 REQUIRED = os.environ.get("LRA_REQUIRE_BROWSER") == "1"
 # Every page of the report; _static and _sources hold theme templates and sources.
 PAGES = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")

@@ -93,8 +93,8 @@ def _eliminate(mat, rhs):
             if mat[k][j] is not None:
                 acc = acc - mat[k][j] * x[j]
         x[k] = acc * inverse[k]
-        bad = bad | ~np.isfinite(x[k])
-    return x, bad
+    # a non-finite unknown makes their sum non-finite: one test, not r
+    return x, bad | ~np.isfinite(functools.reduce(np.add, x))
 
 
 def solve_phasors(system: LinearSystem, frequency_hz, amplitude=1.0) -> np.ndarray:
