@@ -133,6 +133,7 @@ def test_flows_formed_when_read_equal_their_forms():
         np.testing.assert_allclose(s.flows[name], direct, rtol=1e-12, atol=1e-18)
         assert s.flows[name] is s.flows[name]
     assert list(s.flows) == list(system.flows) and len(s.flows) == len(system.flows)
+    assert "supply" in s.flows and "no_such_flow" not in s.flows
     with pytest.raises(KeyError):
         s.flows["no_such_flow"]
 

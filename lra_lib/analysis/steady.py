@@ -316,6 +316,9 @@ class _Flows(Mapping):
             self._cache[name] = terms.mean_product(self._real, self._imag, self._products)
         return self._cache[name]
 
+    def __contains__(self, name):
+        return name in self._system.flows           # without forming it
+
     def __iter__(self):
         return iter(self._system.flows)
 
