@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import Progress, count, say
+from .common import Progress, add_sample_options, say
 
 HELP = "the headline answers with the interval their sources leave open"
 #: The cases (:data:`lra_lib.studies.uncertainty.CASES`; a test keeps them equal).
@@ -23,10 +23,7 @@ def add(sub):
                    help="draft (a phone LRA, the draft's skin), kelvin_voigt (the "
                         "Kelvin-Voigt skin) or g1040003d (the real part); repeatable "
                         "(default: all three)")
-    p.add_argument("--n", type=count, default=128,
-                   help="base sample size, a power of two; n (d + 2) points per case for d "
-                        "inputs (default 128)")
-    p.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    add_sample_options(p, 128, "per case for d inputs")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
 

@@ -81,6 +81,15 @@ def count(text):
     return value
 
 
+def add_sample_options(parser, default_n: int, points: str = "are evaluated"):
+    """``--n`` (a Sobol' sample's base size) and ``--seed``, for the commands that
+    sample the sources' ranges (``lra sensitivity``, ``lra answers``)."""
+    parser.add_argument("--n", type=count, default=default_n,
+                        help=f"base sample size, a power of two; n (d + 2) points {points} "
+                             f"(default {default_n})")
+    parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+
+
 def memory_bytes(text):
     units = {"": 1, "b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "kib": 2**10, "mib": 2**20,
              "gib": 2**30}

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import Progress, add_common, count, network_choice, say
+from .common import Progress, add_common, add_sample_options, network_choice, say
 
 HELP = "Sobol' indices of ee, supply-to-skin efficiency and click energy"
 #: The cases (:data:`lra_lib.studies.sensitivity.CASES`; a test keeps them equal).
@@ -24,10 +24,7 @@ def add(sub):
                    help="one more factor, any name of the network (a parameter or an "
                         "element value NAME.FIELD), NAME=LOW:HIGH or NAME=geom:LOW:HIGH "
                         "(log-uniform); repeatable")
-    p.add_argument("--n", type=count, default=512,
-                   help="base sample size, a power of two; n (d + 2) points are evaluated "
-                        "(default 512)")
-    p.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    add_sample_options(p, 512)
     return p
 
 
