@@ -270,3 +270,21 @@ def test_calibration_refusals():
     # the draft's phone as the jig: no unbalance gives TI's figures on it, and it says so
     with pytest.raises(ValueError, match="no unbalance from .* reproduces TI's ERM buzz"):
         erm.calibrate_unbalance(jig_network=networks.draft(LRAParameters()))
+
+
+def test_cheaper_band_finds_the_crossings_of_a_ratio():
+    """A log-ratio piecewise linear between the grid's points crosses 1 exactly where
+    the interpolation puts the band's edges."""
+    f = np.arange(0.0, 10.01, 0.5)
+    ratio = np.exp(1.35 - np.abs(f - 5.2))           # above 1 from 3.85 to 6.55
+    inside, (low, high) = erm.cheaper_band(f, ratio)
+    np.testing.assert_array_equal(inside, np.arange(8, 14))       # 4.0 to 6.5
+    assert low == pytest.approx(3.85, abs=1e-12) and high == pytest.approx(6.55, abs=1e-12)
+    _, edges = erm.cheaper_band(f, np.exp(5.25 - f))  # cheaper from the grid's start
+    assert np.isnan(edges[0]) and edges[1] == pytest.approx(5.25, abs=1e-12)
+    with pytest.raises(ValueError, match="nowhere cheaper"):
+        erm.cheaper_band(f, np.full(f.size, 0.5))
+    with pytest.raises(ValueError, match="finite and > 0"):
+        erm.cheaper_band(f, np.where(f > 5, np.nan, 2.0))
+    with pytest.raises(ValueError, match="one size"):
+        erm.cheaper_band(f, ratio[:-1])

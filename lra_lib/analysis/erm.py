@@ -43,7 +43,7 @@ from .steady import SteadyState, steady_state
 
 __all__ = ["ERM", "ERMSteady", "ERMClick", "DEV_3408E03", "COUNTERWEIGHT", "ARMATURE_SHARE",
            "counterweight", "counterweights", "rotor_network", "steady", "matched_lra",
-           "supply_ratio", "current_per_g", "click", "UnbalanceEstimate",
+           "supply_ratio", "cheaper_band", "current_per_g", "click", "UnbalanceEstimate",
            "UnbalanceCalibration", "calibrate_unbalance", "calibrated"]
 
 #: Density of the tungsten alloy a counterweight is made of, the datasheet's minimum. [kg/m^3]
@@ -515,6 +515,52 @@ def supply_ratio(motor: ERM, network: Network, frequency_hz, unbalance=None):
     """
     spin = steady(motor, network, frequency_hz, unbalance)
     return spin.supply / matched_lra(spin, network)["supply"]
+
+
+def cheaper_band(frequency_hz, ratio):
+    """Where an LRA costs less supply power than an ERM across a grid of frequencies.
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        An increasing grid. [Hz]
+    ratio : array_like
+        The ERM's supply power over the LRA's at each frequency, for the same
+        motion (:func:`supply_ratio`). [-]
+
+    Returns
+    -------
+    inside : ndarray of int
+        The grid's indices where the LRA is the cheaper (ratio above 1).
+    edges : (float, float)
+        The first and the last crossing of the ratio through 1, interpolated
+        linearly in its logarithm between the grid's points; NaN where the LRA
+        is still the cheaper at the grid's end. [Hz]
+
+    Raises
+    ------
+    ValueError
+        For grids of different sizes, a ratio that is not finite and positive,
+        or an LRA that is nowhere the cheaper.
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    r = np.asarray(ratio, dtype=float)
+    if f.ndim != 1 or r.shape != f.shape:
+        raise ValueError(f"frequency_hz and ratio must be one-dimensional and of one size, "
+                         f"got shapes {f.shape} and {r.shape}")
+    if not np.all(np.isfinite(r) & (r > 0)):
+        raise ValueError("the supply ratio must be finite and > 0 at every frequency")
+    gap = np.log(r)
+    inside = np.nonzero(gap > 0)[0]
+    if not inside.size:
+        raise ValueError("the LRA is nowhere cheaper than the ERM on this grid")
+    lo, hi = inside[0], inside[-1]
+
+    def edge(i, j):
+        return float(f[i] + (f[j] - f[i]) * gap[i] / (gap[i] - gap[j]))
+
+    return inside, (edge(lo - 1, lo) if lo > 0 else np.nan,
+                    edge(hi, hi + 1) if hi < f.size - 1 else np.nan)
 
 
 def current_per_g(supply, acceleration, battery: float = 3.6):

@@ -33,7 +33,7 @@ from ..studies.sensitivity import FACTORS
 from ..analysis.steady import steady_state
 
 __all__ = ["Number", "HEADLINE_KEYS", "SITUATION_FACTORS", "key_ranges", "same_damper", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
-           "CLICK_BAND", "SUMMARY_ZETAS"]
+           "CLICK_BAND", "SUMMARY_ZETAS", "ERM_BAND", "erm_bands"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
 ZETA_RESONANT, ZETA_DAMPED = 0.01, 1.0
@@ -303,6 +303,42 @@ def _erm_number(network, frequency_hz, label, digits):
                   interval=(min(ratio.values()), max(ratio.values())),
                   includes="the ERM's unbalance over its calibration's interval (TI's "
                            "measured ERMs, g read as rms or peak)")
+
+
+#: The drive frequencies over which the LRAs are compared with the ERM, in units
+#: of f_n, and the grid's points (the battery view's figure). [-]
+ERM_BAND, ERM_BAND_POINTS = (0.5, 2.0), 151
+
+
+def erm_bands(p: LRAParameters | None = None, phone=None) -> dict:
+    """Where each LRA (the resonant LRA, the G1040003D) needs less supply power than the
+    calibrated ERM for the same case motion along one axis, across :data:`ERM_BAND`.
+
+    Parameters
+    ----------
+    p : LRAParameters, optional
+        The study's (the draft's by default).
+    phone : callable, optional
+        Parameters -> the phone's network (``networks.draft`` by default).
+
+    Returns
+    -------
+    dict
+        name -> ``(mode, frequency, inside, edges)``: the LRA's own mode [Hz], the
+        grid [Hz], and :func:`lra_lib.analysis.erm.cheaper_band`'s indices and edges [Hz].
+    """
+    p = LRAParameters() if p is None else p
+    phone = networks.draft if phone is None else phone
+    frequency = np.linspace(*ERM_BAND, ERM_BAND_POINTS) * p.f_n
+    spin = erm.steady(erm.calibrated()["calibrated"], phone(p), frequency)
+    out = {}
+    for name, q in (("resonant LRA", p.replace(zeta=ZETA_RESONANT)),
+                    ("G1040003D", actuator("g1040003d", p))):
+        net = phone(q)
+        ratio = spin.supply / erm.matched_lra(spin, net)["supply"]
+        inside, edges = erm.cheaper_band(frequency, ratio)
+        out[name] = (model.modes(net.system()).lra_frequency_hz, frequency, inside, edges)
+    return out
 
 
 def detuning_cost(p: LRAParameters, name: str, detuning) -> tuple[np.ndarray, float]:
