@@ -288,3 +288,15 @@ def test_cheaper_band_finds_the_crossings_of_a_ratio():
         erm.cheaper_band(f, np.where(f > 5, np.nan, 2.0))
     with pytest.raises(ValueError, match="one size"):
         erm.cheaper_band(f, ratio[:-1])
+
+
+def test_a_steady_spin_reports_the_unbalance_it_spun():
+    """Given an unbalance per point, the result carries it (and the case moves as it
+    says: linearly in m e); without one, the motor's own."""
+    net = networks.draft(LRAParameters())
+    me = MOTOR.unbalance * np.array([0.5, 1.0, 2.0])
+    st = erm.steady(MOTOR, net, 150.0, unbalance=me)
+    np.testing.assert_allclose(st.unbalance, me, rtol=1e-15)
+    x = st.amplitude("x_case")
+    np.testing.assert_allclose(x / x[1], [0.5, 1.0, 2.0], rtol=1e-12)
+    assert erm.steady(MOTOR, net, 150.0).unbalance == pytest.approx(MOTOR.unbalance, rel=1e-15)

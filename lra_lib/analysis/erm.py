@@ -278,6 +278,8 @@ class ERMSteady:
     Attributes
     ----------
     motor : ERM
+        Its counterweight's mass and its rotor; its own unbalance only where
+        :func:`steady` was given none (see ``unbalance``).
     frequency_hz : ndarray
         The speed as a vibration frequency, Omega / (2 pi). [Hz]
     axis : SteadyState
@@ -287,6 +289,8 @@ class ERMSteady:
         The DC voltage that holds this speed. [V]
     current : ndarray
         The current it then draws. [A]
+    unbalance : float or ndarray
+        The unbalance m e that spins at each point. [kg m]
     """
 
     motor: ERM
@@ -294,6 +298,7 @@ class ERMSteady:
     axis: SteadyState
     voltage: np.ndarray
     current: np.ndarray
+    unbalance: object = None
 
     @property
     def speed(self):
@@ -380,7 +385,8 @@ def steady(motor: ERM, network: Network, frequency_hz, unbalance=None) -> ERMSte
     axis = unit.scaled(eccentricity / unit.amplitude("stroke"))
     current = (motor.friction_torque + 2 * axis["source"] / omega) / motor.speed_constant
     voltage = motor.resistance * current + motor.speed_constant * omega
-    return ERMSteady(motor, f, axis, voltage, current)
+    return ERMSteady(motor, f, axis, voltage, current,
+                     unbalance=eccentricity * motor.eccentric_mass)
 
 
 @dataclass(frozen=True)
