@@ -13,7 +13,8 @@ missing), served from a local HTTP server, and checks that
 * every image has loaded (natural width > 0);
 * every internal link resolves, to a page and, with a fragment, to an id;
 * every figure's text is 9 pt or larger on the PDF's page;
-* no page of the PDF but a chapter's last is left mostly empty;
+* no page of the PDF but a chapter's last is left mostly empty, and no
+  chapter's last page holds only a line or two;
 
 and saves a full-page screenshot of each page under ``_build/screenshots/``.
 
@@ -321,6 +322,8 @@ def _pdf_or_skip(path):
 BODY_TOP, BODY_BOTTOM = (11 - 0.4) * 72, 0.4 * 72
 #: A page that does not end its chapter fills at least this share of its body. [-]
 FILLED_SHARE = 0.4
+#: A chapter's last page holds more than two lines of text (a line is 2 % of a body). [-]
+LAST_PAGE_SHARE = 0.06
 _PAINTS = {"S", "s", "f", "F", "f*", "B", "B*", "b", "b*"}
 
 
@@ -400,7 +403,8 @@ def _filled(page, reader):
 
 def test_no_page_is_left_mostly_empty():
     """A figure, a table or a box too tall for what is left of a page moves to the
-    next; none may leave the page before it mostly empty, except at a chapter's end."""
+    next; none may leave the page before it mostly empty, except at a chapter's end,
+    and no chapter's last page holds only a line or two."""
     reader = _pdf_or_skip(PDF)
     starts = {reader.get_destination_page_number(item) for item in reader.outline}
     n = len(reader.pages)
@@ -409,6 +413,10 @@ def test_no_page_is_left_mostly_empty():
              if k + 1 < n and k + 1 not in starts and share < FILLED_SHARE]
     assert not empty, f"pages (number, share filled) less than {FILLED_SHARE:.0%} full " \
                       f"that do not end a chapter: {empty}"
+    stub = [(k + 1, round(share, 2)) for k, share in enumerate(filled)
+            if k + 1 < n and k + 1 in starts and share < LAST_PAGE_SHARE]
+    assert not stub, f"chapters' last pages (number, share filled) holding two lines or " \
+                     f"fewer: {stub}"
 
 
 @pytest.mark.parametrize("path", [PDF, API_PDF], ids=["book", "api"])
