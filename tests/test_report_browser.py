@@ -34,6 +34,8 @@ from urllib.parse import unquote, urljoin, urlparse
 
 import pytest
 
+from lra_lib.book import page
+
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 SHOTS = ROOT / "_build" / "screenshots"
@@ -228,9 +230,8 @@ def test_page_is_whole(page, server, browser):
             assert unquote(target.fragment) in _ids(path), f"{page}: no anchor for {href}"
 
 
-# The PDF's page as ``make pdf`` prints it: Chromium's Letter page less its
-# 0.4 in margins, in CSS pixels.
-PRINT_WIDTH_PX = round((8.5 - 2 * 0.4) * 96)
+# The PDF's page body as ``make pdf`` prints it, in CSS pixels.
+PRINT_WIDTH_PX = round(page.body()[0])
 SMALLEST_PRINTED_PT = 9.0
 # A text of a matplotlib SVG drawn as paths: its glyphs scaled by size / 100.
 _SVG_TEXT = re.compile(r'<g id="text_\d+">\s*(?:<!--(.*?)-->)?(.*?)scale\(([\d.]+) -[\d.]+\)', re.S)
@@ -318,8 +319,9 @@ def _pdf_or_skip(path):
     return PdfReader(str(path))
 
 
-# A page's body as Chromium prints it: Letter less its 0.4 in margins. [pt]
-BODY_TOP, BODY_BOTTOM = (11 - 0.4) * 72, 0.4 * 72
+# A page's body as Chromium prints it, from the page's foot. [pt]
+BODY_BOTTOM = page.PAGE_MARGIN_IN * 72
+BODY_TOP = BODY_BOTTOM + page.body(72)[1]
 #: A page that does not end its chapter fills at least this share of its body. [-]
 FILLED_SHARE = 0.4
 #: A chapter's last page holds more than two lines of text (a line is 2 % of a body). [-]

@@ -8,11 +8,13 @@ it; the chapter's notebook download, a file of the build, is left out of
 print; and a page printed with ``?print`` opens its folds.
 """
 
+from lra_lib.book.page import body
+
 #: A table or a box taller than this share of a printed page's body may break
 #: across pages. [-]
 BREAKABLE_SHARE = 0.4
-#: The printed page's body: Chromium's Letter page less its 0.4 in margins. [CSS px]
-BODY_HEIGHT_PX = round((11 - 2 * 0.4) * 96)
+#: The printed page's body height (:func:`lra_lib.book.page.body`). [CSS px]
+BODY_HEIGHT_PX = round(body()[1])
 
 
 PRINT_CSS = """<style media="print">

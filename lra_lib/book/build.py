@@ -17,6 +17,7 @@ import sys
 import threading
 from pathlib import Path
 
+from .page import body as page_body
 from .study import FINDINGS_ENV, SET_ENV, set_items, study_network, study_parameters
 
 __all__ = ["build_book", "book_pages", "build_pdf", "book_title", "main"]
@@ -219,9 +220,9 @@ def build_pdf(root: Path | None = None) -> int:
 
 
 #: The window a page is laid out in before it prints: the printed page's body
-#: (Letter less Chromium's 0.4 in margins) in CSS px, so that what the page
-#: measures of itself (book/_ext/print_style.py) is what prints.
-PRINT_WINDOW = f"{round((8.5 - 0.8) * 96)},{round((11 - 0.8) * 96)}"
+#: (:func:`lra_lib.book.page.body`) in CSS px, so that what the page measures of
+#: itself (book/_ext/print_style.py) is what prints.
+PRINT_WINDOW = ",".join(str(round(side)) for side in page_body())
 
 
 def _chromium_print(chromium, url, target) -> bool:
