@@ -282,8 +282,8 @@ def test_cheaper_band_finds_the_crossings_of_a_ratio():
     assert low == pytest.approx(3.85, abs=1e-12) and high == pytest.approx(6.55, abs=1e-12)
     _, edges = erm.cheaper_band(f, np.exp(5.25 - f))  # cheaper from the grid's start
     assert np.isnan(edges[0]) and edges[1] == pytest.approx(5.25, abs=1e-12)
-    with pytest.raises(ValueError, match="nowhere cheaper"):
-        erm.cheaper_band(f, np.full(f.size, 0.5))
+    none, edges = erm.cheaper_band(f, np.full(f.size, 0.5))   # nowhere cheaper: no band
+    assert none.size == 0 and np.all(np.isnan(edges))
     with pytest.raises(ValueError, match="finite and > 0"):
         erm.cheaper_band(f, np.where(f > 5, np.nan, 2.0))
     with pytest.raises(ValueError, match="one size"):
@@ -296,7 +296,7 @@ def test_a_steady_spin_reports_the_unbalance_it_spun():
     net = networks.draft(LRAParameters())
     me = MOTOR.unbalance * np.array([0.5, 1.0, 2.0])
     st = erm.steady(MOTOR, net, 150.0, unbalance=me)
-    np.testing.assert_allclose(st.unbalance, me, rtol=1e-15)
+    np.testing.assert_allclose(st.unbalance, me, rtol=1e-12)
     x = st.amplitude("x_case")
     np.testing.assert_allclose(x / x[1], [0.5, 1.0, 2.0], rtol=1e-12)
-    assert erm.steady(MOTOR, net, 150.0).unbalance == pytest.approx(MOTOR.unbalance, rel=1e-15)
+    assert erm.steady(MOTOR, net, 150.0).unbalance == pytest.approx(MOTOR.unbalance, rel=1e-12)

@@ -279,7 +279,7 @@ class ERMSteady:
     ----------
     motor : ERM
         Its counterweight's mass and its rotor; its own unbalance only where
-        :func:`steady` was given none (see ``unbalance``).
+        :func:`steady` was given none (:attr:`unbalance` is what spun).
     frequency_hz : ndarray
         The speed as a vibration frequency, Omega / (2 pi). [Hz]
     axis : SteadyState
@@ -289,8 +289,6 @@ class ERMSteady:
         The DC voltage that holds this speed. [V]
     current : ndarray
         The current it then draws. [A]
-    unbalance : float or ndarray
-        The unbalance m e that spins at each point. [kg m]
     """
 
     motor: ERM
@@ -298,7 +296,12 @@ class ERMSteady:
     axis: SteadyState
     voltage: np.ndarray
     current: np.ndarray
-    unbalance: object = None
+
+    @property
+    def unbalance(self):
+        """The unbalance m e that spins at each point: the counterweight's mass
+        times its circle's radius, the axis's stroke. [kg m]"""
+        return self.motor.eccentric_mass * self.axis.amplitude("stroke")
 
     @property
     def speed(self):
@@ -385,8 +388,7 @@ def steady(motor: ERM, network: Network, frequency_hz, unbalance=None) -> ERMSte
     axis = unit.scaled(eccentricity / unit.amplitude("stroke"))
     current = (motor.friction_torque + 2 * axis["source"] / omega) / motor.speed_constant
     voltage = motor.resistance * current + motor.speed_constant * omega
-    return ERMSteady(motor, f, axis, voltage, current,
-                     unbalance=eccentricity * motor.eccentric_mass)
+    return ERMSteady(motor, f, axis, voltage, current)
 
 
 @dataclass(frozen=True)
@@ -537,17 +539,18 @@ def cheaper_band(frequency_hz, ratio):
     Returns
     -------
     inside : ndarray of int
-        The grid's indices where the LRA is the cheaper (ratio above 1).
+        The grid's indices where the LRA is the cheaper (ratio above 1); empty
+        where it is nowhere the cheaper.
     edges : (float, float)
         The first and the last crossing of the ratio through 1, interpolated
         linearly in its logarithm between the grid's points; NaN where the LRA
-        is still the cheaper at the grid's end. [Hz]
+        is still the cheaper at the grid's end, and both NaN where there is no
+        band. [Hz]
 
     Raises
     ------
     ValueError
-        For grids of different sizes, a ratio that is not finite and positive,
-        or an LRA that is nowhere the cheaper.
+        For grids of different sizes, or a ratio that is not finite and positive.
     """
     f = np.asarray(frequency_hz, dtype=float)
     r = np.asarray(ratio, dtype=float)
@@ -559,7 +562,7 @@ def cheaper_band(frequency_hz, ratio):
     gap = np.log(r)
     inside = np.nonzero(gap > 0)[0]
     if not inside.size:
-        raise ValueError("the LRA is nowhere cheaper than the ERM on this grid")
+        return inside, (np.nan, np.nan)
     lo, hi = inside[0], inside[-1]
 
     def edge(i, j):

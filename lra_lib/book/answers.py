@@ -17,6 +17,7 @@ at: a "best" or "at most" without its band is not a result.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize
@@ -33,7 +34,7 @@ from ..studies.sensitivity import FACTORS
 from ..analysis.steady import steady_state
 
 __all__ = ["Number", "HEADLINE_KEYS", "SITUATION_FACTORS", "key_ranges", "same_damper", "key_numbers", "summary_curves", "detuning_cost", "ZETA_RESONANT", "ZETA_DAMPED",
-           "CLICK_BAND", "SUMMARY_ZETAS", "ERM_BAND", "erm_bands"]
+           "CLICK_BAND", "SUMMARY_ZETAS", "ERM_BAND", "ERMBand", "erm_bands"]
 
 #: The resonant and the non-resonant LRA the study compares (the draft's). [-]
 ZETA_RESONANT, ZETA_DAMPED = 0.01, 1.0
@@ -310,6 +311,19 @@ def _erm_number(network, frequency_hz, label, digits):
 ERM_BAND, ERM_BAND_POINTS = (0.5, 2.0), 151
 
 
+class ERMBand(NamedTuple):
+    """Where an LRA needs less supply power than the calibrated ERM (:func:`erm_bands`)."""
+
+    #: The LRA's own mode in the phone. [Hz]
+    mode_hz: float
+    #: The grid compared on. [Hz]
+    frequency_hz: np.ndarray
+    #: The grid's indices where the LRA is the cheaper (:func:`lra_lib.analysis.erm.cheaper_band`).
+    inside: np.ndarray
+    #: The band's edges; NaN where it reaches the grid's end or is empty. [Hz]
+    edges: tuple
+
+
 def erm_bands(p: LRAParameters | None = None, phone=None) -> dict:
     """Where each LRA (the resonant LRA, the G1040003D) needs less supply power than the
     calibrated ERM for the same case motion along one axis, across :data:`ERM_BAND`.
@@ -323,9 +337,8 @@ def erm_bands(p: LRAParameters | None = None, phone=None) -> dict:
 
     Returns
     -------
-    dict
-        name -> ``(mode, frequency, inside, edges)``: the LRA's own mode [Hz], the
-        grid [Hz], and :func:`lra_lib.analysis.erm.cheaper_band`'s indices and edges [Hz].
+    dict of str -> ERMBand
+        ``"resonant LRA"`` and ``"G1040003D"``.
     """
     p = LRAParameters() if p is None else p
     phone = networks.draft if phone is None else phone
@@ -337,7 +350,8 @@ def erm_bands(p: LRAParameters | None = None, phone=None) -> dict:
         net = phone(q)
         ratio = spin.supply / erm.matched_lra(spin, net)["supply"]
         inside, edges = erm.cheaper_band(frequency, ratio)
-        out[name] = (model.modes(net.system()).lra_frequency_hz, frequency, inside, edges)
+        out[name] = ERMBand(model.modes(net.system()).lra_frequency_hz, frequency, inside,
+                            edges)
     return out
 
 
