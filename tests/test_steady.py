@@ -121,21 +121,26 @@ def test_broadcast_grid():
     assert metrics.ee(s)[11, 7] == pytest.approx(float(metrics.ee(one)), rel=1e-12)
 
 
-def test_flows_formed_when_read_equal_their_forms():
-    """Each mean power, formed on first read, is 1/2 Re(w^H Q w) of the phasors."""
-    system = networks.draft(LRAParameters(zeta=0.03)).system("voltage")
-    s = steady_state(system, FREQS)
-    w = s.components
-    for name in reversed(list(system.flows)):            # any order of reading
-        q = system.flows[name].dense()
-        direct = sum(0.5 * q[i, j] * np.real(w[i] * np.conj(w[j]))
-                     for i in range(q.shape[0]) for j in range(q.shape[1]) if q[i, j])
-        np.testing.assert_allclose(s.flows[name], direct, rtol=1e-12, atol=1e-18)
-        assert s.flows[name] is s.flows[name]
-    assert list(s.flows) == list(system.flows) and len(s.flows) == len(system.flows)
+def test_flows_formed_when_read_are_each_elements_mean_power():
+    """Each mean power, formed on first read in any order, is its element's:
+    a damper's 1/2 b |dV|^2, the coil's 1/2 R |I|^2, the supply's 1/2 Re(V conj I)."""
+    p = LRAParameters(zeta=0.03)
+    s = steady_state(networks.draft(p).system("voltage"), FREQS, 2.0)
+    v_lra, v_case, v_skin = (s.phasor(k) for k in ("v_lra", "v_case", "v_skin"))
+    current = s.phasor("current")
+    expected = {"copper_loss": 0.5 * p.r_e * np.abs(current) ** 2,
+                "skin_damper": 0.5 * p.b3 * np.abs(v_skin) ** 2,
+                "supply": 0.5 * np.real(2.0 * np.conj(current)),
+                "lra_damper": 0.5 * p.b1 * np.abs(v_lra - v_case) ** 2}
+    for name in ("copper_loss", "skin_damper", "supply", "lra_damper"):   # not the order built
+        np.testing.assert_allclose(s.flows[name], expected[name], rtol=1e-10)
+    assert list(s.flows) == list(s.system.flows) and len(s.flows) == len(s.system.flows)
     assert "supply" in s.flows and "no_such_flow" not in s.flows
     with pytest.raises(KeyError):
         s.flows["no_such_flow"]
+    # every flow formed (the rest by the balance's order), the same values again
+    np.testing.assert_allclose(s["source"], s["lra_damper"] + s["skin_damper"], rtol=1e-9)
+    np.testing.assert_allclose(s.flows["supply"], expected["supply"], rtol=1e-10)
 
 
 @pytest.mark.parametrize("kwargs, match", [

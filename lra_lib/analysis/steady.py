@@ -314,6 +314,8 @@ class _Flows(Mapping):
         if name not in self._cache:
             terms = self._system.flows[name]        # KeyError for a flow it has not
             self._cache[name] = terms.mean_product(self._real, self._imag, self._products)
+            if len(self._cache) == len(self._system.flows):
+                self._products = None               # every flow formed: its products go
         return self._cache[name]
 
     def __contains__(self, name):
